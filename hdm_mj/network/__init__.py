@@ -1,0 +1,48 @@
+"""The effort-flow network engine: build a graph, assign causality, compile, linearise.
+
+This layer knows nothing of mounts, MuJoCo or recordings.
+"""
+
+from .causality import Causality, assign_causality
+from .compile import CompiledNetwork, Signal, StateInfo, compile_network
+from .domains import DOMAINS, ELECTRICAL, GENERIC, HYDRAULIC, MECHANICAL, ROTATIONAL, Domain
+from .elements import (
+    Capacitor,
+    EffortSource,
+    FlowSource,
+    Gyrator,
+    Inertia,
+    OneJunction,
+    Port,
+    Resistor,
+    Transformer,
+    ZeroJunction,
+)
+from .errors import (
+    AlgebraicLoopError,
+    CausalConflictError,
+    DerivativeCausalityError,
+    NetworkError,
+    TopologyError,
+    UnitError,
+)
+from .graph import BlockInstance, Network
+from .linearize import LinearSystem, linearize
+
+__all__ = [
+    "Network", "BlockInstance", "compile_network", "CompiledNetwork", "Signal", "StateInfo",
+    "Causality", "assign_causality", "LinearSystem", "linearize",
+    "EffortSource", "FlowSource", "Capacitor", "Inertia", "Resistor", "Transformer", "Gyrator",
+    "ZeroJunction", "OneJunction", "Port",
+    "Domain", "DOMAINS", "MECHANICAL", "ROTATIONAL", "HYDRAULIC", "ELECTRICAL", "GENERIC",
+    "NetworkError", "TopologyError", "UnitError", "CausalConflictError", "DerivativeCausalityError",
+    "AlgebraicLoopError",
+]
+
+
+def _compile(self, **kwargs) -> CompiledNetwork:
+    return compile_network(self, **kwargs)
+
+
+_compile.__doc__ = compile_network.__doc__
+Network.compile = _compile

@@ -1,0 +1,314 @@
+"""The network builder: nodes, power bonds, nested blocks, and flattening.
+
+A :class:`Network` is edited freely (add nodes, draw bonds, nest other networks as blocks) and only
+analysed when compiled. Flattening splices each nested block's ports into the outer bonds, so the
+causality analysis and the code generator always see one flat graph whose names carry the block
+path (``"mount/k_r"``).
+"""
+
+from __future__ import annotations
+
+from collections import defaultdict
+from dataclasses import dataclass
+
+from . import elements as el
+from .domains import GENERIC, Domain
+from .errors import TopologyError, UnitError
+
+__all__ = ["Bond", "Network", "BlockInstance", "BlockPort", "FlatGraph"]
+
+
+@dataclass(eq=False)
+class Bond:
+    """A power bond drawn from ``tail`` to ``head`` (positive power flows tail -> head)."""
+
+    tail: el.Node
+    head: el.Node
+    name: str | None = None
+    domain: Domain | None = None
+
+    def other(self, node: el.Node) -> el.Node:
+        return self.head if node is self.tail else self.tail
+
+    def points_into(self, node: el.Node) -> bool:
+        return self.head is node
+
+    def __repr__(self) -> str:
+        return f"bond '{self.name}' ({self.tail.name} -> {self.head.name})"
+
+
+@dataclass(frozen=True)
+class BlockPort:
+    """A named port of a nested block, usable as a bond end in the outer network."""
+
+    block: "BlockInstance"
+    port: str
+
+
+class BlockInstance:
+    """A sub-network used inside a larger network under a name."""
+
+    def __init__(self, name: str, network: "Network"):
+        self.name = name
+        self.network = network
+        self.ports = [n.name for n in network.nodes if isinstance(n, el.Port)]
+        if not self.ports:
+            raise TopologyError(f"block '{name}': network '{network.name}' declares no Port to connect")
+
+    def port(self, name: str) -> BlockPort:
+        if name not in self.ports:
+            raise TopologyError(f"block '{self.name}' has no port '{name}' (ports: {', '.join(self.ports)})")
+        return BlockPort(self, name)
+
+    __getitem__ = port
+
+    def __repr__(self) -> str:
+        return f"block '{self.name}' ({self.network.name})"
+
+
+@dataclass
+class FlatGraph:
+    """A flattened network: every node and bond, names carrying block paths."""
+
+    nodes: list[el.Node]
+    bonds: list[Bond]
+
+    def bonds_of(self) -> dict[el.Node, list[Bond]]:
+        out: dict[el.Node, list[Bond]] = defaultdict(list)
+        for b in self.bonds:
+            out[b.tail].append(b)
+            out[b.head].append(b)
+        return out
+
+    def node(self, name: str) -> el.Node:
+        for n in self.nodes:
+            if n.name == name:
+                return n
+        raise TopologyError(f"no node named '{name}'")
+
+
+class Network:
+    """An editable effort-flow graph.
+
+    Examples
+    --------
+    >>> net = Network("oscillator")
+    >>> f = net.add(el.EffortSource("F", input="F"))
+    >>> j = net.add(el.OneJunction("v"))
+    >>> m = net.add(el.Inertia("m", inertance=2.0))
+    >>> k = net.add(el.Capacitor("k", stiffness=800.0))
+    >>> for a, b in [(f, j), (j, m), (j, k)]:
+    ...     _ = net.bond(a, b)
+    """
+
+    def __init__(self, name: str = "network"):
+        self.name = name
+        self._nodes: dict[str, el.Node] = {}
+        self._blocks: dict[str, BlockInstance] = {}
+        self._bonds: list[tuple[object, object, str | None]] = []
+
+    # -- building ---------------------------------------------------------------------------
+    @property
+    def nodes(self) -> list[el.Node]:
+        return list(self._nodes.values())
+
+    @property
+    def blocks(self) -> list[BlockInstance]:
+        return list(self._blocks.values())
+
+    def add(self, node: el.Node) -> el.Node:
+        """Add a node and return it."""
+        if not isinstance(node, el.Node):
+            raise TopologyError(f"network '{self.name}': cannot add {node!r}, expected an element or junction")
+        self._check_free(node.name)
+        self._nodes[node.name] = node
+        return node
+
+    def add_block(self, name: str, network: "Network") -> BlockInstance:
+        """Nest ``network`` (which declares :class:`~hdm_mj.network.elements.Port` nodes) as a block."""
+        if "/" in name or not name:
+            raise TopologyError(f"block name {name!r} must be non-empty and without '/'")
+        self._check_free(name)
+        inst = BlockInstance(name, network)
+        self._blocks[name] = inst
+        return inst
+
+    def bond(self, a, b, *, name: str | None = None):
+        """Draw a power bond from ``a`` to ``b`` (nodes, node names, or block ports)."""
+        self._bonds.append((self._resolve(a), self._resolve(b), name))
+        return self._bonds[-1]
+
+    def chain(self, *ends):
+        """Bond consecutive ends: ``chain(a, b, c)`` draws a -> b and b -> c."""
+        for a, b in zip(ends[:-1], ends[1:]):
+            self.bond(a, b)
+
+    def node(self, name: str) -> el.Node:
+        try:
+            return self._nodes[name]
+        except KeyError:
+            raise TopologyError(f"network '{self.name}' has no node '{name}'") from None
+
+    def _check_free(self, name: str) -> None:
+        if name in self._nodes or name in self._blocks:
+            raise TopologyError(f"network '{self.name}': name '{name}' is already used")
+
+    def _resolve(self, end):
+        if isinstance(end, BlockPort):
+            if self._blocks.get(end.block.name) is not end.block:
+                raise TopologyError(f"network '{self.name}': {end.block!r} was not added here")
+            return end
+        if isinstance(end, str):
+            return self.node(end)
+        if isinstance(end, el.Node):
+            if self._nodes.get(end.name) is not end:
+                raise TopologyError(f"network '{self.name}': {end!r} was not added here")
+            return end
+        raise TopologyError(f"network '{self.name}': cannot bond {end!r}")
+
+    # -- flattening -------------------------------------------------------------------------
+    def flatten(self, *, keep_ports: bool = False) -> FlatGraph:
+        """Flatten nested blocks into one graph, splicing block ports into outer bonds.
+
+        With ``keep_ports`` the network's own ports stay as nodes (used when it is nested);
+        otherwise an unconnected port is an error.
+        """
+        nodes, bonds = self._flatten("")
+        graph = FlatGraph(nodes, bonds)
+        if not keep_ports:
+            for n in graph.nodes:
+                if isinstance(n, el.Port):
+                    raise TopologyError(
+                        f"port '{n.name}' of network '{self.name}' is not connected: a network compiled "
+                        f"on its own needs a source or element on every port"
+                    )
+            _name_bonds(graph)
+            _infer_domains(graph)
+            _check_arity(graph)
+        return graph
+
+    def _flatten(self, prefix: str) -> tuple[list[el.Node], list[Bond]]:
+        nodes: list[el.Node] = [n.prefixed(prefix) if prefix else n for n in self._nodes.values()]
+        by_name = {n.name: n for n in nodes}
+        bonds: list[Bond] = []
+        port_nodes: dict[tuple[str, str], el.Node] = {}
+        for inst in self._blocks.values():
+            sub_nodes, sub_bonds = inst.network._flatten(prefix + inst.name + "/")
+            nodes += sub_nodes
+            bonds += sub_bonds
+            for n in sub_nodes:
+                if isinstance(n, el.Port):  # deeper blocks' ports are already spliced
+                    port_nodes[(inst.name, n.name.rsplit("/", 1)[1])] = n
+        for a, b, name in self._bonds:
+            ends = []
+            for end in (a, b):
+                if isinstance(end, BlockPort):
+                    ends.append(port_nodes[(end.block.name, end.port)])
+                else:
+                    ends.append(by_name[prefix + end.name])
+            bonds.append(Bond(ends[0], ends[1], name=(prefix + name) if name else None))
+        # splice the ports of blocks nested directly here
+        for (bname, pname), port in port_nodes.items():
+            touching = [bd for bd in bonds if port in (bd.tail, bd.head)]
+            if len(touching) != 2:
+                raise TopologyError(
+                    f"port '{pname}' of block '{prefix + bname}' must have one bond inside and one outside, "
+                    f"found {len(touching)}"
+                )
+            inner, outer = touching
+            into_block = outer.head is port
+            inner_inward = inner.tail is port
+            if into_block != inner_inward:
+                raise TopologyError(
+                    f"port '{pname}' of block '{prefix + bname}': the outer bond points "
+                    f"{'into' if into_block else 'out of'} the block but the inner bond points "
+                    f"{'into' if inner_inward else 'out of'} it; draw both in the same power direction"
+                )
+            merged = Bond(outer.tail, inner.head, name=inner.name or outer.name) if into_block else \
+                Bond(inner.tail, outer.head, name=inner.name or outer.name)
+            bonds = [bd for bd in bonds if bd is not inner and bd is not outer] + [merged]
+            nodes = [n for n in nodes if n is not port]
+        return nodes, bonds
+
+
+def _name_bonds(graph: FlatGraph) -> None:
+    used = set()
+    for b in graph.bonds:
+        if b.name:
+            if b.name in used:
+                raise TopologyError(f"two bonds are named '{b.name}'")
+            used.add(b.name)
+    for b in graph.bonds:
+        if b.name:
+            continue
+        for end in (b.head, b.tail):
+            if end.kind in el.ONE_PORT_KINDS and end.name not in used:
+                b.name = end.name
+                break
+        else:
+            k = 1
+            while f"b{k}" in used:
+                k += 1
+            b.name = f"b{k}"
+        used.add(b.name)
+
+
+def _check_arity(graph: FlatGraph) -> None:
+    by_node = graph.bonds_of()
+    for n in graph.nodes:
+        bs = by_node.get(n, [])
+        if n.kind in el.ONE_PORT_KINDS and len(bs) != 1:
+            raise TopologyError(f"{n!r} must have exactly one bond, has {len(bs)}")
+        if n.kind in el.TWO_PORT_KINDS:
+            ins = [b for b in bs if b.head is n]
+            outs = [b for b in bs if b.tail is n]
+            if len(ins) != 1 or len(outs) != 1:
+                raise TopologyError(
+                    f"{n!r} needs one bond in (port 1) and one bond out (port 2), has {len(ins)} in and {len(outs)} out"
+                )
+        if n.kind in el.JUNCTION_KINDS and len(bs) < 2:
+            raise TopologyError(f"junction {n!r} needs at least two bonds, has {len(bs)}")
+
+
+def _infer_domains(graph: FlatGraph) -> None:
+    """Give each bond a domain from the nodes that declare one; junctions share theirs."""
+    by_node = graph.bonds_of()
+
+    def declared(node, bond):
+        if node.kind in el.TWO_PORT_KINDS:
+            return node.domains[0] if bond.head is node else node.domains[1]
+        return node.domain
+
+    def assign(bond, dom, source):
+        if bond.domain is None:
+            bond.domain = dom
+            return True
+        if bond.domain != dom:
+            raise UnitError(
+                f"{bond!r}: domain '{dom.name}' from {source!r} disagrees with '{bond.domain.name}' "
+                f"given elsewhere; insert a transformer or gyrator between domains"
+            )
+        return False
+
+    for b in graph.bonds:
+        for end in (b.tail, b.head):
+            d = declared(end, b)
+            if d is not None:
+                assign(b, d, end)
+    changed = True
+    while changed:
+        changed = False
+        for n in graph.nodes:
+            if n.kind not in el.JUNCTION_KINDS:
+                continue
+            doms = {b.domain for b in by_node[n] if b.domain is not None}
+            if len(doms) > 1:
+                names = ", ".join(f"{b.name}={b.domain.name}" for b in by_node[n] if b.domain)
+                raise UnitError(f"junction {n!r} joins bonds of different domains ({names})")
+            if doms:
+                d = doms.pop()
+                for b in by_node[n]:
+                    changed |= assign(b, d, n)
+    for b in graph.bonds:
+        if b.domain is None:
+            b.domain = GENERIC

@@ -1,0 +1,90 @@
+"""Linearisation of a compiled network and its complex frequency response."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["LinearSystem", "linearize"]
+
+
+@dataclass
+class LinearSystem:
+    """dx = A dx + B du, dy = C dx + D du about an operating point, with named signals."""
+
+    A: np.ndarray
+    B: np.ndarray
+    C: np.ndarray
+    D: np.ndarray
+    state_names: list[str]
+    input_names: list[str]
+    output_names: list[str]
+
+    def frequency_response(self, w, *, input: str | Mapping[str, complex | Callable], output: str) -> np.ndarray:
+        """H(jw) = C (jw I - A)^-1 B u + D u for the input combination ``u``.
+
+        ``input`` is an input name, or a mapping from input names to coefficients (numbers, or
+        callables of s = jw): ``{"x": 1, "v": lambda s: s}`` drives a displacement input and its
+        velocity together, as a co-simulation port does.
+        """
+        w = np.atleast_1d(np.asarray(w, dtype=float))
+        s = 1j * w
+        spec = {input: 1.0} if isinstance(input, str) else dict(input)
+        u = np.zeros((len(self.input_names), w.size), dtype=complex)
+        for name, coef in spec.items():
+            if name not in self.input_names:
+                raise KeyError(f"no input '{name}' (have: {', '.join(self.input_names)})")
+            u[self.input_names.index(name)] = coef(s) if callable(coef) else coef
+        if output not in self.output_names:
+            raise KeyError(f"no output '{output}' (have: {', '.join(self.output_names)})")
+        k = self.output_names.index(output)
+        n = self.A.shape[0]
+        out = np.empty(w.size, dtype=complex)
+        eye = np.eye(n)
+        for i, si in enumerate(s):
+            bu = self.B @ u[:, i]
+            xs = np.linalg.solve(si * eye - self.A, bu) if n else np.zeros(0)
+            out[i] = self.C[k] @ xs + self.D[k] @ u[:, i]
+        return out
+
+    def poles(self) -> np.ndarray:
+        return np.linalg.eigvals(self.A) if self.A.size else np.zeros(0, dtype=complex)
+
+    def slowest_decay_time(self) -> float:
+        """Largest time constant 1/|Re(pole)| over the stable poles (inf if a pole is on the axis)."""
+        p = self.poles()
+        if p.size == 0:
+            return 0.0
+        re = -p.real
+        if np.any(re <= 0):
+            return float("inf")
+        return float(1.0 / re.min())
+
+
+def linearize(model, x0, u0=None, *, t: float = 0.0, steps=None) -> LinearSystem:
+    """Jacobians of a :class:`~hdm_mj.network.compile.CompiledNetwork` by central differences.
+
+    All perturbed points are evaluated in one batch call. ``steps`` (per state, then per input)
+    defaults to ``1e-6 * max(|value|, 1e-3)``: exact for linear laws, ~1e-10 relative otherwise.
+    """
+    x0 = np.asarray(x0, dtype=float)
+    nx, nu = model.n_states, len(model.inputs)
+    u0 = np.zeros(nu) if u0 is None else np.asarray(u0, dtype=float)
+    z0 = np.concatenate([x0, u0])
+    h = 1e-6 * np.maximum(np.abs(z0), 1e-3) if steps is None else np.asarray(steps, dtype=float)
+    n = nx + nu
+    pts = np.repeat(z0[None, :], 2 * n, axis=0)
+    for i in range(n):
+        pts[2 * i, i] += h[i]
+        pts[2 * i + 1, i] -= h[i]
+    X, U = pts[:, :nx], pts[:, nx:]
+    dx = model.derivatives(t, X, U) if nx else np.zeros((2 * n, 0))
+    y = model.evaluate_outputs(t, X, U)
+    J = (dx[0::2] - dx[1::2]) / (2 * h[:, None])
+    Jy = (y[0::2] - y[1::2]) / (2 * h[:, None])
+    return LinearSystem(
+        A=J[:nx].T.copy(), B=J[nx:].T.copy(), C=Jy[:nx].T.copy(), D=Jy[nx:].T.copy(),
+        state_names=model.state_names, input_names=model.input_names, output_names=model.output_names,
+    )

@@ -1,0 +1,99 @@
+"""Nonlinear C and R laws against an independent scipy solution; inversion; numba path; batches."""
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from hdm_mj.network import Capacitor, EffortSource, Inertia, Network, OneJunction, Resistor
+
+M, K1, K3, C1, C2 = 2.0, 800.0, 4.0e6, 3.0, 40.0
+
+
+def spring(q):
+    return K1 * q + K3 * q**3
+
+
+def damper_res(v):
+    return C1 * v + C2 * v * np.abs(v)
+
+
+def damper_cond(e):
+    # inverse of damper_res, closed form (quadratic in |v|)
+    s = np.sign(e)
+    return s * (-C1 + np.sqrt(C1 * C1 + 4 * C2 * np.abs(e))) / (2 * C2)
+
+
+def build(**r_kwargs):
+    net = Network("duffing")
+    F = net.add(EffortSource("F", value=lambda t: 20.0 * np.sin(9.0 * t)))
+    j = net.add(OneJunction("v"))
+    m = net.add(Inertia("m", inertance=M))
+    k = net.add(Capacitor("k", law=spring))
+    r = net.add(Resistor("r", **r_kwargs))
+    for a, b in [(F, j), (j, m), (j, k), (j, r)]:
+        net.bond(a, b)
+    return net.compile(outputs=["k.e", "r.e", "m.f"])
+
+
+def reference(t, y):
+    x, v = y
+    return [v, (20.0 * np.sin(9.0 * t) - spring(x) - damper_res(v)) / M]
+
+
+@pytest.fixture(scope="module")
+def model():
+    return build(resistance_law=damper_res)
+
+
+def test_nonlinear_response_matches_independent_scipy_solution(model):
+    ts = np.linspace(0, 4, 401)
+    ref = solve_ivp(reference, (0, 4), [0.01, 0.0], t_eval=ts, rtol=1e-11, atol=1e-13, method="DOP853")
+    got = solve_ivp(lambda t, x: model.derivatives(t, x), (0, 4), [0.0, 0.01], t_eval=ts, rtol=1e-11,
+                    atol=1e-13, method="DOP853")
+    np.testing.assert_allclose(got.y[1], ref.y[0], atol=1e-9)
+    np.testing.assert_allclose(got.y[0] / M, ref.y[1], atol=1e-8)
+
+
+def test_resistor_given_in_the_other_form_is_inverted_and_reported():
+    # on a 1-junction with an inertia the resistor gets flow and must compute effort: only the
+    # conductance law is given, so the engine inverts it numerically and says so
+    inv = build(conductance_law=damper_cond)
+    assert inv.causality.inverted == {"r": "resistance"}
+    assert any("inverted numerically" in line for line in inv.causality.log)
+    ref = build(resistance_law=damper_res)
+    for x in ([0.3, 0.01], [-2.0, -0.02], [0.0, 0.0], [1e-7, 0.0]):
+        np.testing.assert_allclose(inv.derivatives(0.3, x), ref.derivatives(0.3, x), rtol=1e-12, atol=1e-12)
+
+
+def test_batch_equals_one_by_one(model):
+    rng = np.random.default_rng(1)
+    X = rng.normal(size=(50, 2)) * [0.5, 0.02]
+    T = rng.uniform(0, 1, size=50)
+    batch = model.derivatives(T, X)
+    one = np.array([model.derivatives(t, x) for t, x in zip(T, X)])
+    np.testing.assert_allclose(batch, one, rtol=1e-15, atol=0)
+    np.testing.assert_allclose(model.evaluate_outputs(T, X), [model.evaluate_outputs(t, x) for t, x in zip(T, X)],
+                               rtol=1e-15)
+
+
+def test_numba_kernels_equal_the_python_path():
+    net = Network("duffing_nb")
+    F = net.add(EffortSource("F", input="F"))
+    j = net.add(OneJunction("v"))
+    m = net.add(Inertia("m", inertance=M))
+    k = net.add(Capacitor("k", law=spring))
+    r = net.add(Resistor("r", conductance_law=damper_cond))  # exercises the compiled inverse too
+    for a, b in [(F, j), (j, m), (j, k), (j, r)]:
+        net.bond(a, b)
+    cn = net.compile(outputs=["k.e", "r.e"])
+    nb = cn.njit()
+    rng = np.random.default_rng(2)
+    X = rng.normal(size=(2, 20)) * np.array([[0.5], [0.02]])
+    U = rng.normal(size=(1, 20)) * 10
+    dx, y = np.zeros((2, 20)), np.zeros((2, 20))
+    nb.kernel_many(np.zeros(20), X, U, dx, y)
+    np.testing.assert_allclose(dx.T, cn.derivatives(0.0, X.T, U.T), rtol=1e-13, atol=1e-15)
+    np.testing.assert_allclose(y.T, cn.evaluate_outputs(0.0, X.T, U.T), rtol=1e-13, atol=1e-15)
+    d1, y1 = np.zeros(2), np.zeros(2)
+    nb.kernel(0.0, X[:, 3].copy(), U[:, 3].copy(), d1, y1)
+    np.testing.assert_allclose(d1, dx[:, 3], rtol=1e-13)
