@@ -27,11 +27,12 @@ from .errors import (
     UnitError,
 )
 from .graph import BlockInstance, Network
+from .laws import ScalarLaw, scalar_law
 from .linearize import LinearSystem, linearize
 
 __all__ = [
     "Network", "BlockInstance", "compile_network", "CompiledNetwork", "Signal", "StateInfo",
-    "Causality", "assign_causality", "LinearSystem", "linearize",
+    "Causality", "assign_causality", "LinearSystem", "linearize", "ScalarLaw", "scalar_law",
     "EffortSource", "FlowSource", "Capacitor", "Inertia", "Resistor", "Transformer", "Gyrator",
     "ZeroJunction", "OneJunction", "Port",
     "Domain", "DOMAINS", "MECHANICAL", "ROTATIONAL", "HYDRAULIC", "ELECTRICAL", "GENERIC",

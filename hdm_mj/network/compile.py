@@ -26,6 +26,7 @@ from .causality import Causality, assign_causality
 from .errors import AlgebraicLoopError, TopologyError
 from .graph import Bond, FlatGraph, Network
 from .invert import invert_numpy, scalar_inverse_source
+from .laws import ScalarLaw
 
 __all__ = ["Signal", "StateInfo", "Equation", "CompiledNetwork", "compile_network"]
 
@@ -709,8 +710,10 @@ def _build_numba(cn: CompiledNetwork):
         if isinstance(law, numba.core.registry.CPUDispatcher):
             ns[key] = law
             continue
+        if isinstance(law, ScalarLaw):
+            law = law.fn
         try:
-            ns[key] = numba.njit(cache=False, inline="always")(law)
+            ns[key] = numba.njit(cache=False)(law)
         except Exception as exc:  # numba raises many types at definition
             raise TypeError(f"{cn.name}: law {key} cannot be compiled by numba: {exc}") from exc
     for fname, lawname, nargs, _law in cn._numba_parts["inverse"]:

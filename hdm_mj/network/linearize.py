@@ -67,23 +67,42 @@ def linearize(model, x0, u0=None, *, t: float = 0.0, steps=None) -> LinearSystem
     """Jacobians of a :class:`~hdm_mj.network.compile.CompiledNetwork` by central differences.
 
     All perturbed points are evaluated in one batch call. ``steps`` (per state, then per input)
-    defaults to ``1e-6 * max(|value|, 1e-3)``: exact for linear laws, ~1e-10 relative otherwise.
+    default to ``1e-6 * max(|value|, 1e-3)``, enlarged where a variable's change stays near
+    round-off.
     """
     x0 = np.asarray(x0, dtype=float)
     nx, nu = model.n_states, len(model.inputs)
     u0 = np.zeros(nu) if u0 is None else np.asarray(u0, dtype=float)
     z0 = np.concatenate([x0, u0])
+    n = 2 * (nx + nu)
+    f0 = np.concatenate([model.derivatives(t, x0, u0), model.evaluate_outputs(t, x0, u0)])
+    scale = np.abs(f0).max() + 1e-300
     h = 1e-6 * np.maximum(np.abs(z0), 1e-3) if steps is None else np.asarray(steps, dtype=float)
-    n = nx + nu
-    pts = np.repeat(z0[None, :], 2 * n, axis=0)
-    for i in range(n):
-        pts[2 * i, i] += h[i]
-        pts[2 * i + 1, i] -= h[i]
-    X, U = pts[:, :nx], pts[:, nx:]
-    dx = model.derivatives(t, X, U) if nx else np.zeros((2 * n, 0))
-    y = model.evaluate_outputs(t, X, U)
-    J = (dx[0::2] - dx[1::2]) / (2 * h[:, None])
-    Jy = (y[0::2] - y[1::2]) / (2 * h[:, None])
+
+    def central(h):
+        pts = np.repeat(z0[None, :], n, axis=0)
+        idx = np.arange(nx + nu)
+        pts[2 * idx, idx] += h
+        pts[2 * idx + 1, idx] -= h
+        X, U = pts[:, :nx], pts[:, nx:]
+        f = np.concatenate([model.derivatives(t, X, U), model.evaluate_outputs(t, X, U)], axis=1)
+        return f[0::2] - f[1::2]
+
+    diff = central(h)
+    if steps is None:
+        # a state whose natural scale is far above the default step (a momentum of hundreds of
+        # Pa s, say) barely moves the functions: enlarge its step until the change is well above
+        # round-off (exact for linear laws, O(h^2) otherwise)
+        for _ in range(3):
+            ratio = np.abs(diff).max(axis=1) / scale
+            grow = np.clip(1e-6 / np.maximum(ratio, 1e-300), 1.0, 1e4)
+            if np.all(grow == 1.0):
+                break
+            h = h * grow
+            diff = central(h)
+    J = diff / (2 * h[:, None])
+    Jy = J[:, nx:]
+    J = J[:, :nx]
     return LinearSystem(
         A=J[:nx].T.copy(), B=J[nx:].T.copy(), C=Jy[:nx].T.copy(), D=Jy[nx:].T.copy(),
         state_names=model.state_names, input_names=model.input_names, output_names=model.output_names,
