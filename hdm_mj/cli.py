@@ -1,51 +1,217 @@
-"""The ``hdm-mj`` command line."""
+"""The ``hdm-mj`` command line.
+
+Arguments are in engineering units (mm, N, Hz); everything inside is SI.
+"""
 
 from __future__ import annotations
 
 import argparse
 import sys
+import time
+from pathlib import Path
 
-__all__ = ["main"]
+import numpy as np
+
+from .units import ParameterError
+
+__all__ = ["main", "parse_freq"]
+
+
+def parse_freq(text: str) -> np.ndarray:
+    """``A:B:N`` -> N log-spaced frequencies from A to B (Hz); ``a,b,c`` -> those values."""
+    try:
+        if ":" in text:
+            a, b, n = text.split(":")
+            a, b, n = float(a), float(b), int(n)
+            if not (0 < a < b) or n < 2:
+                raise ValueError
+            return np.geomspace(a, b, n)
+        vals = np.array([float(v) for v in text.split(",")])
+    except ValueError:
+        raise ParameterError(f"--freq {text!r}: expected A:B:N (N log-spaced points, 0 < A < B, N >= 2) or a comma list") from None
+    if np.any(vals <= 0):
+        raise ParameterError(f"--freq {text!r}: frequencies must be > 0 Hz")
+    return vals
+
+
+def _floats(text: str, what: str, *, positive: bool) -> np.ndarray:
+    try:
+        vals = np.array([float(v) for v in text.split(",")])
+    except ValueError:
+        raise ParameterError(f"{what} {text!r}: expected a number or a comma list") from None
+    if np.any(vals <= 0 if positive else vals < 0):
+        raise ParameterError(f"{what} {text!r}: values must be {'> 0' if positive else '>= 0'}")
+    return vals
 
 
 def _cmd_graph(args) -> int:
     from .examples import EXAMPLES
 
-    if args.model not in EXAMPLES:
-        print(f"hdm-mj graph: unknown model '{args.model}' (known: {', '.join(sorted(EXAMPLES))})", file=sys.stderr)
-        return 2
-    build, outputs = EXAMPLES[args.model]
-    model = build().compile(outputs=list(outputs))
+    if args.model in EXAMPLES:
+        build, outputs = EXAMPLES[args.model]
+        model = build().compile(outputs=list(outputs))
+    else:
+        from .mount import load_model
+
+        model = load_model(args.model).compiled
     print(model.describe())
     if args.source:
         print("\ngenerated source:\n" + model.source)
     return 0
 
 
-def _cmd_demo(args) -> int:
-    import numpy as np
+def _cmd_static(args) -> int:
+    from .mount import load_model
+    from .record import write_static_csv
+    from .rig import static_test
 
-    from .examples import oscillator
+    model = load_model(args.mount)
+    st = static_test(model, amplitude_m=args.amp * 1e-3)
+    print(f"{model.name}: static test, X1 = {args.amp:g} mm (stroke 0 to {2 * args.amp:g} mm)")
+    print(f"  static stiffness        {st.stiffness / 1e3:10.2f} N/mm")
+    print(f"  peak force              {st.force.max():10.1f} N")
+    print(f"  peak |p_upper|, |p_lower| {np.abs(st.p_upper).max() / 1e3:8.2f}, {np.abs(st.p_lower).max() / 1e3:.2f} kPa (gauge)")
+    print(f"  peak |track flow|       {np.abs(st.track_flow).max() * 1e6:10.3f} cm^3/s")
+    print(f"  peak volume passed      {np.abs(st.volume_passed).max() * 1e6:10.3f} cm^3")
+    if args.out:
+        from .record.figures import plot_static
 
-    model = oscillator().compile(outputs=["K.q"])
-    print(model.describe())
-    lin = model.linearize(np.zeros(model.n_states), np.zeros(len(model.inputs)))
-    f = np.array([1.0, 5.0, 10.0, 20.0, 50.0])
-    H = lin.frequency_response(2 * np.pi * f, input="F", output="K.q")
-    print("\nreceptance x/F of the oscillator from its graph:")
-    for fi, h in zip(f, H):
-        print(f"  {fi:6.1f} Hz   |x/F| = {abs(h) * 1e3:.5f} mm/N   phase {np.degrees(np.angle(h)):7.2f} deg")
+        out = Path(args.out)
+        print(f"  wrote {write_static_csv(out / 'static.csv', st)}")
+        print(f"  wrote {plot_static(out / 'static.png', st)}")
     return 0
 
 
+def _report_dynamic(d) -> None:
+    o = d.outputs
+    print(f"  K* = {d.K.real / 1e3:.2f} + {d.K.imag / 1e3:.2f}j N/mm   |K*| {abs(d.K) / 1e3:.2f} N/mm   "
+          f"loss angle {np.degrees(np.angle(d.K)):.2f} deg")
+    print(f"  force {o['force'].min():.1f} to {o['force'].max():.1f} N;  p_upper {o['p_upper'].min() / 1e3:.1f} to "
+          f"{o['p_upper'].max() / 1e3:.1f} kPa;  p_lower {o['p_lower'].min() / 1e3:.2f} to {o['p_lower'].max() / 1e3:.2f} kPa;  "
+          f"track flow amplitude {np.ptp(o['track_flow']) / 2 * 1e6:.2f} cm^3/s")
+
+
+def _cmd_harmonic(args) -> int:
+    from .mount import load_model
+    from .record import write_history_csv
+    from .rig import dynamic_test
+
+    model = load_model(args.mount)
+    d = dynamic_test(model, args.freq, args.amp * 1e-3, args.preload)
+    print(f"{model.name}: dynamic test {args.freq:g} Hz, amplitude {args.amp:g} mm, preload {args.preload:g} N")
+    _report_dynamic(d)
+    if args.out:
+        from .record.figures import plot_histories, plot_loops
+
+        out = Path(args.out)
+        print(f"  wrote {write_history_csv(out / 'harmonic.csv', d)}")
+        print(f"  wrote {plot_histories(out / 'harmonic.png', [d])}")
+        print(f"  wrote {plot_loops(out / 'loop.png', [d])}")
+    return 0
+
+
+def run_sweep(model, freqs, amps_m, preloads, *, method: str, out: Path | None, progress: bool = True,
+              extra_figures: bool = True, quiet: bool = False):
+    """The sweep command's work, shared with ``demo``: CSV, figures, and the results."""
+    from .record import write_sweep_csv
+    from .rig import dynamic_test, static_test, sweep
+
+    bar = None
+    if progress and method == "time":
+        from tqdm import tqdm
+
+        bar = tqdm(total=100, desc=f"sweep {len(freqs) * len(amps_m) * len(preloads)} cases", unit="%",
+                   bar_format="{desc}: {percentage:3.0f}%|{bar}| {elapsed}", file=sys.stderr)
+        last = [0]
+
+        def progress_cb(frac):
+            n = int(round(frac * 100))
+            bar.update(n - last[0])
+            last[0] = n
+    else:
+        progress_cb = None
+    t0 = time.perf_counter()
+    res = sweep(model, freqs, amps_m, preloads, method=method, progress=progress_cb)
+    if bar is not None:
+        bar.close()
+    res.info["wall_s"] = time.perf_counter() - t0
+    lin = sweep(model, freqs, amps_m[:1], preloads, method="linear") if method == "time" else res
+    files = {}
+    if out is not None:
+        from .record.figures import plot_histories, plot_loops, plot_static, plot_sweep
+
+        files["sweep.csv"] = write_sweep_csv(out / "sweep.csv", res)
+        files["stiffness.png"] = plot_sweep(out / "stiffness.png", res, lin if method == "time" else None)
+        if extra_figures:
+            tests = [dynamic_test(model, f, float(np.max(amps_m)), float(preloads[0])) for f in (7.0, 10.0, 16.0, 50.0)]
+            files["loops.png"] = plot_loops(out / "loops.png", tests)
+            files["histories.png"] = plot_histories(out / "histories.png", tests)
+            files["static.png"] = plot_static(out / "static.png", static_test(model))
+    return res, lin, files
+
+
+def _cmd_sweep(args) -> int:
+    from .mount import load_model
+
+    model = load_model(args.mount)
+    freqs = parse_freq(args.freq)
+    amps = _floats(args.amp, "--amp", positive=True) * 1e-3
+    pre = _floats(args.preload, "--preload", positive=False)
+    res, _, files = run_sweep(model, freqs, amps, pre, method=args.method, out=Path(args.out) if args.out else None,
+                              progress=not args.no_progress)
+    print(f"{model.name}: {res.K.size} cases, method {res.method}"
+          + (f", {res.info['wall_s']:.2f} s" if "wall_s" in res.info else ""))
+    for P in np.unique(res.preload_n):
+        for A in np.unique(res.amp_m):
+            m = res.select(amp_m=A, preload_n=P)
+            i = int(np.argmax(res.loss_angle_deg[m]))
+            print(f"  {A * 1e3:g} mm, {P:g} N: peak loss angle {res.loss_angle_deg[m][i]:.1f} deg at "
+                  f"{res.freq_hz[m][i]:.2f} Hz; |K*| {res.k_abs[m].min() / 1e3:.0f} to {res.k_abs[m].max() / 1e3:.0f} N/mm")
+    for name, path in files.items():
+        print(f"  wrote {path}")
+    return 0
+
+
+def _cmd_demo(args) -> int:
+    from .demo import run_demo
+
+    return run_demo(Path(args.out))
+
+
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="hdm-mj", description=__doc__)
+    p = argparse.ArgumentParser(prog="hdm-mj", description="Hydraulically damped rubber mounts: graphs, rig, MuJoCo.")
     sub = p.add_subparsers(dest="command", required=True)
+
     g = sub.add_parser("graph", help="print a model's causal assignment, states and equations")
-    g.add_argument("model", nargs="?", default="oscillator", help="model name (default: oscillator)")
+    g.add_argument("model", nargs="?", default="oscillator", help="'oscillator', a bundled mount or a TOML path")
     g.add_argument("--source", action="store_true", help="also print the generated Python source")
     g.set_defaults(func=_cmd_graph)
-    d = sub.add_parser("demo", help="run the main job on the bundled defaults")
+
+    s = sub.add_parser("static", help="quasi-static test (paper Fig. 14)")
+    s.add_argument("mount", help="bundled mount name or TOML path")
+    s.add_argument("--amp", type=float, default=3.0, help="X1 in mm (stroke 0 to 2 X1; default 3)")
+    s.add_argument("--out", help="folder for static.csv and static.png")
+    s.set_defaults(func=_cmd_static)
+
+    h = sub.add_parser("harmonic", help="dynamic test at one frequency (paper Figs. 15-17)")
+    h.add_argument("mount")
+    h.add_argument("--freq", type=float, required=True, help="Hz")
+    h.add_argument("--amp", type=float, default=1.0, help="amplitude X in mm (half peak-to-peak; default 1)")
+    h.add_argument("--preload", type=float, default=800.0, help="N (default 800)")
+    h.add_argument("--out", help="folder for harmonic.csv and figures")
+    h.set_defaults(func=_cmd_harmonic)
+
+    w = sub.add_parser("sweep", help="complex stiffness over frequencies x amplitudes x preloads")
+    w.add_argument("mount")
+    w.add_argument("--freq", default="1:100:40", help="A:B:N log-spaced (Hz) or a comma list (default 1:100:40)")
+    w.add_argument("--amp", default="0.1,1.0", help="amplitudes in mm, comma list (default 0.1,1.0)")
+    w.add_argument("--preload", default="800", help="preloads in N, comma list (default 800)")
+    w.add_argument("--method", choices=("time", "linear"), default="time")
+    w.add_argument("--out", help="folder for sweep.csv and figures")
+    w.add_argument("--no-progress", action="store_true")
+    w.set_defaults(func=_cmd_sweep)
+
+    d = sub.add_parser("demo", help="the main job on the bundled default mount")
     d.add_argument("--out", default="hdm-mj-out", help="output folder (default: hdm-mj-out)")
     d.set_defaults(func=_cmd_demo)
     return p
@@ -53,7 +219,11 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
-    return args.func(args)
+    try:
+        return args.func(args)
+    except ParameterError as exc:
+        print(f"hdm-mj {args.command}: {exc}", file=sys.stderr)
+        return 2
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -8,6 +8,21 @@ __all__ = ["MountModel", "Equilibrium", "build_mount_network", "OUTPUTS", "Ident
            "MountParams", "bundled_mounts", "load_mount", "ParameterError", "load_model"]
 
 
-def load_model(spec) -> MountModel:
-    """A :class:`MountModel` from a bundled name or a TOML path."""
-    return MountModel(load_mount(spec))
+def load_model(spec, *, fresh: bool = False) -> MountModel:
+    """A :class:`MountModel` from a bundled name or a TOML path.
+
+    Models are cached per file (and its modification time) so that its compiled kernels are built
+    once per process; pass ``fresh=True`` for a private copy whose network you mean to edit.
+    """
+    if fresh:
+        return MountModel(load_mount(spec))
+    from pathlib import Path
+
+    path = Path(str(spec))
+    key = (str(path.resolve()), path.stat().st_mtime_ns) if path.exists() else (str(spec), 0)
+    if key not in _CACHE:
+        _CACHE[key] = MountModel(load_mount(spec))
+    return _CACHE[key]
+
+
+_CACHE: dict = {}

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..network.laws import ScalarLaw
+from ..units import ParameterError
 
 __all__ = ["UpperChamberTable", "LowerChamber", "make_upper_chamber_law", "make_lower_chamber_law"]
 
@@ -34,7 +35,7 @@ class UpperChamberTable:
     def stiffness_at(self, preload: float) -> tuple[float, float, float]:
         """(added, added in contact, removed) at ``preload``, linear between the table's columns."""
         if not (self.preload[0] <= preload <= self.preload[-1]):
-            raise ValueError(
+            raise ParameterError(
                 f"preload {preload:g} N is outside the upper-chamber table "
                 f"({self.preload[0]:g} to {self.preload[-1]:g} N); the model does not extrapolate"
             )

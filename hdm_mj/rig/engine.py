@@ -83,12 +83,11 @@ class Engine:
         iv, ix, ip = input_index
         self.nx, self.ny, self.nu = nx, ny, nu
 
-        @numba.njit(cache=False, fastmath=False)
-        def inputs_at(u, tt, d0, X, w, P):
-            for c in range(tt.shape[0]):
-                ph = w[c] * tt[c]
-                u[iv, c] = X[c] * w[c] * math.sin(ph)
-                u[ix, c] = d0[c] + X[c] * (1.0 - math.cos(ph))
+        @numba.njit(cache=False)
+        def inputs_at(u, co, si, d0, X, w, P):
+            for c in range(co.shape[0]):
+                u[iv, c] = X[c] * w[c] * si[c]
+                u[ix, c] = d0[c] + X[c] * (1.0 - co[c])
                 if ip >= 0:
                     u[ip, c] = P[c]
 
@@ -103,20 +102,26 @@ class Engine:
             y = np.empty((ny, n))
             u = np.empty((nu, n))
             tt = np.empty(n)
+            co, si = np.empty(n), np.empty(n)
+            co2, si2 = np.empty(n), np.empty(n)
+            # the phase advances by w dt/2 per half step: rotate instead of calling sin and cos
+            # three times (the exact phase is taken afresh at the start of every step)
+            ch, sh = np.cos(0.5 * w * dt), np.sin(0.5 * w * dt)
             H = hist.shape[0]
             for step in range(start, stop):
                 for c in range(n):
                     tt[c] = step * dt[c]
-                inputs_at(u, tt, d0, X, w, P)
+                    ph = w[c] * tt[c]
+                    co[c] = math.cos(ph)
+                    si[c] = math.sin(ph)
+                inputs_at(u, co, si, d0, X, w, P)
                 kernel_many(tt, x, u, k1, y)
                 for c in range(n):
                     if settle[c] <= step < total[c]:
-                        ph = w[c] * tt[c]
-                        co, si = math.cos(ph), math.sin(ph)
-                        acc[0, c] += y[0, c] * co
-                        acc[1, c] += y[0, c] * si
-                        acc[2, c] += u[ix, c] * co
-                        acc[3, c] += u[ix, c] * si
+                        acc[0, c] += y[0, c] * co[c]
+                        acc[1, c] += y[0, c] * si[c]
+                        acc[2, c] += u[ix, c] * co[c]
+                        acc[3, c] += u[ix, c] * si[c]
                     if H > 0 and step >= hist_start[c]:
                         k = step - hist_start[c]
                         if k % hist_every == 0 and k // hist_every < H:
@@ -127,9 +132,11 @@ class Engine:
                                 hist[r, ny + j, c] = x[j, c]
                 for c in range(n):
                     tt[c] = (step + 0.5) * dt[c]
+                    co2[c] = co[c] * ch[c] - si[c] * sh[c]
+                    si2[c] = si[c] * ch[c] + co[c] * sh[c]
                     for i in range(nx):
                         xt[i, c] = x[i, c] + 0.5 * dt[c] * k1[i, c]
-                inputs_at(u, tt, d0, X, w, P)
+                inputs_at(u, co2, si2, d0, X, w, P)
                 kernel_many(tt, xt, u, k2, y)
                 for c in range(n):
                     for i in range(nx):
@@ -137,9 +144,11 @@ class Engine:
                 kernel_many(tt, xt, u, k3, y)
                 for c in range(n):
                     tt[c] = (step + 1.0) * dt[c]
+                    co[c] = co2[c] * ch[c] - si2[c] * sh[c]
+                    si[c] = si2[c] * ch[c] + co2[c] * sh[c]
                     for i in range(nx):
                         xt[i, c] = x[i, c] + dt[c] * k3[i, c]
-                inputs_at(u, tt, d0, X, w, P)
+                inputs_at(u, co, si, d0, X, w, P)
                 kernel_many(tt, xt, u, k4, y)
                 for c in range(n):
                     h6 = dt[c] / 6.0
