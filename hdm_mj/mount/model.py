@@ -113,19 +113,21 @@ class Equilibrium:
     pressure: float  # gauge, equal in both chambers
 
 
-def _equilibrium_parts(static, piston, upper, lower, preload):
+def _rest_split(static, piston, upper, lower, preload, d):
+    """Chamber volumes and pressure at deflection ``d`` with the fluid at rest (p_upper = p_lower)."""
     up_law = make_upper_chamber_law(upper)
     low_law = make_lower_chamber_law(lower)
+    vol = piston.integral(0.0, d)
+    if vol == 0.0:
+        return 0.0, 0.0, 0.0
+    lo, hi = (0.0, vol) if vol > 0 else (vol, 0.0)
+    q1 = brentq(lambda q: float(up_law(q, preload)) - float(low_law(vol - q)), lo, hi, xtol=1e-22, rtol=1e-15)
+    return q1, vol - q1, float(up_law(q1, preload))
 
-    def split(d):
-        vol = piston.integral(0.0, d) if d > 0 else 0.0
-        if vol == 0.0:
-            return 0.0, 0.0, 0.0
-        q1 = brentq(lambda q: float(up_law(q, preload)) - float(low_law(vol - q)), 0.0, vol, xtol=1e-22, rtol=1e-15)
-        return q1, vol - q1, float(up_law(q1, preload))
 
+def _equilibrium_parts(static, piston, upper, lower, preload):
     def residual(d):
-        q1, q2, p = split(d)
+        _, _, p = _rest_split(static, piston, upper, lower, preload, d)
         return float(static.law(d)) + float(piston.law(d)) * p - preload
 
     if preload == 0:
@@ -137,7 +139,7 @@ def _equilibrium_parts(static, piston, upper, lower, preload):
             f"({static.x[-1] * 1e3:g} mm): extend the curve"
         )
     d = brentq(residual, 0.0, d_hi, xtol=1e-15, rtol=1e-14)
-    q1, q2, p = split(d)
+    q1, q2, p = _rest_split(static, piston, upper, lower, preload, d)
     return d, q1, q2, p
 
 
@@ -186,6 +188,23 @@ class MountModel:
             return Equilibrium(preload, d, p.upper_compliance * pr, p.lower_compliance * pr, pr)
         d, q1, q2, pr = _equilibrium_parts(p.static_curve, p.piston_curve, p.upper, p.lower, preload)
         return Equilibrium(preload, d, q1, q2, pr)
+
+    def rest(self, deflection: float, preload: float) -> Equilibrium:
+        """The fluid at rest at a given deflection (Maxwell branches relaxed); ``preload`` selects the
+        Table 2 column. Its force is ``static_force``."""
+        p = self.params
+        if isinstance(p, LumpedMount):
+            c = p.upper_compliance + p.lower_compliance
+            pr = p.piston_area * deflection / c
+            return Equilibrium(preload, deflection, p.upper_compliance * pr, p.lower_compliance * pr, pr)
+        q1, q2, pr = _rest_split(p.static_curve, p.piston_curve, p.upper, p.lower, preload, deflection)
+        return Equilibrium(preload, deflection, q1, q2, pr)
+
+    def static_force(self, rest: Equilibrium) -> float:
+        """Force of the mount in a rest state (N, compression positive)."""
+        x0 = self.initial_state(rest)
+        u0 = self.inputs(v=0.0, x=rest.deflection, preload=rest.preload)
+        return float(self.compiled.evaluate_outputs(0.0, x0, u0)[0])
 
     def initial_state(self, eq: Equilibrium) -> np.ndarray:
         """State vector at an equilibrium: chamber volumes set, track at rest, Maxwell branches relaxed."""

@@ -1,0 +1,433 @@
+"""MJCF scenes with hydraulic mounts: loading, checking, static equilibrium, simulation.
+
+A scene file alone says which actuators are HDMs, in ``<custom>`` text entries::
+
+    <text name="hdm:front"   data="wang2005"/>            bundled set, or a path relative to the scene
+    <text name="drive:ram"   data="X=1e-3 f=10 sign=-1"/>  prescribed motion of a heavy body (SI)
+    <text name="force:idle"  data="amp=156 f=30"/>         harmonic (f > 0) or step (f = 0) force/torque
+    <text name="excitation:road" data="shaker.X=5e-4 shaker.f=12 idle.amp=0"/>  named override sets
+
+The actuators themselves are declared the MuJoCo way (default classes in ``mjcf/mounts.xml``):
+an HDM is ``<general class="hdm" actdim="N" .../>`` with a joint or site-pair transmission whose
+length is the mount's compression.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import mujoco
+import numpy as np
+from scipy.optimize import root
+
+from ..mount import MountModel, ParameterError, load_model
+from . import actuator as act
+
+__all__ = ["Scene", "MountBinding", "SceneError", "SimulationDiverged", "SimulationResult", "load_scene"]
+
+ALLOWED_INTEGRATORS = {int(mujoco.mjtIntegrator.mjINT_RK4): "RK4", int(mujoco.mjtIntegrator.mjINT_EULER): "Euler",
+                       int(mujoco.mjtIntegrator.mjINT_IMPLICITFAST): "implicitfast"}
+
+
+class SceneError(ParameterError):
+    """A scene file is inconsistent (names the file, the element and what was expected)."""
+
+
+class SimulationDiverged(RuntimeError):
+    """The simulation produced NaN or a runaway deflection."""
+
+
+@dataclass
+class MountBinding:
+    """One HDM actuator of a scene and the mount model behind it."""
+
+    actuator: str
+    actuator_id: int
+    spec: str
+    model: MountModel
+    kind: int
+    preload: float = 0.0
+    act_adr: int = 0
+
+    @property
+    def n_states(self) -> int:
+        return self.model.compiled.n_states
+
+
+@dataclass
+class SimulationResult:
+    """Time histories per HDM (SI) and per other actuator (length, velocity, force)."""
+
+    scene: str
+    time: np.ndarray
+    mounts: dict[str, dict[str, np.ndarray]]
+    actuators: dict[str, dict[str, np.ndarray]]
+    qpos: np.ndarray
+    excitation: str | None = None
+
+
+def _texts(m) -> dict[str, str]:
+    out = {}
+    for i in range(m.ntext):
+        name = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_TEXT, i) or ""
+        adr, size = int(m.text_adr[i]), int(m.text_size[i])
+        out[name] = bytes(m.text_data[adr:adr + size - 1]).decode()
+    return out
+
+
+def _kv(text: str, where: str) -> dict[str, float]:
+    out = {}
+    for tok in text.split():
+        if "=" not in tok:
+            raise SceneError(f"{where}: '{tok}' is not key=value")
+        k, v = tok.split("=", 1)
+        try:
+            out[k] = float(v)
+        except ValueError:
+            raise SceneError(f"{where}: '{tok}': value must be a number (SI)") from None
+    return out
+
+
+DRIVE_KEYS = {"X": 0.0, "f": 1.0, "sign": 1.0, "servo_hz": 50.0}
+FORCE_KEYS = {"amp": 0.0, "f": 0.0, "t0": 0.0, "offset": 0.0}
+
+
+class Scene:
+    """A loaded scene: the compiled MuJoCo model, its mounts, and their evaluation path."""
+
+    def __init__(self, path, *, eval_path: str = "fast", excitation: str | None = None):
+        self.path = Path(path)
+        if not self.path.exists():
+            raise SceneError(f"scene '{path}': no such file")
+        with act.suspended():
+            try:
+                self.model = mujoco.MjModel.from_xml_path(str(self.path))
+            except ValueError as exc:
+                raise SceneError(f"{self.path}: MuJoCo could not compile it: {exc}") from None
+        self.data = mujoco.MjData(self.model)
+        self.eval_path = eval_path
+        self.mounts: list[MountBinding] = []
+        self.drives: dict[str, dict[str, float]] = {}
+        self.forces: dict[str, dict[str, float]] = {}
+        self.excitations: dict[str, str] = {}
+        self._drive_z0: dict[str, float] = {}  # drive positions at equilibrium
+        self._drive_static: dict[str, float] = {}  # static force each drive holds there
+        self._read_declarations()
+        self._check_integrator()
+        self.select_excitation(excitation)
+        act.install(eval_path)
+        self.equilibrium_qpos, self.equilibrium_act = self.solve_equilibrium()
+        self.reset()
+
+    # -- declarations ---------------------------------------------------------------------
+    def _actuator_id(self, name: str, entry: str) -> int:
+        i = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_ACTUATOR, name)
+        if i < 0:
+            names = [mujoco.mj_id2name(self.model, mujoco.mjtObj.mjOBJ_ACTUATOR, k) for k in range(self.model.nu)]
+            raise SceneError(f"{self.path}: custom text '{entry}' names actuator '{name}', which the scene does not "
+                             f"have (actuators: {', '.join(n or '?' for n in names)})")
+        return i
+
+    def _read_declarations(self) -> None:
+        m = self.model
+        texts = _texts(m)
+        for entry, data in texts.items():
+            kind, _, name = entry.partition(":")
+            if kind == "hdm":
+                i = self._actuator_id(name, entry)
+                self.mounts.append(self._bind_mount(name, i, data, entry))
+            elif kind == "drive":
+                i = self._actuator_id(name, entry)
+                self.drives[name] = {**DRIVE_KEYS, **self._checked(_kv(data, f"{self.path}: '{entry}'"), DRIVE_KEYS, entry)}
+                self._check_user_bias(i, name, "drive")
+                j = int(m.actuator_trnid[i, 0])
+                if int(m.actuator_trntype[i]) != int(mujoco.mjtTrn.mjTRN_JOINT) or int(m.jnt_type[j]) != int(mujoco.mjtJoint.mjJNT_SLIDE):
+                    raise SceneError(f"{self.path}: drive actuator '{name}' must act on a slide joint")
+            elif kind == "force":
+                i = self._actuator_id(name, entry)
+                self.forces[name] = {**FORCE_KEYS, **self._checked(_kv(data, f"{self.path}: '{entry}'"), FORCE_KEYS, entry)}
+                self._check_user_bias(i, name, "force")
+            elif kind == "excitation":
+                self.excitations[name] = data
+        if not self.mounts:
+            raise SceneError(f"{self.path}: no HDM declared (add <custom><text name=\"hdm:ACTUATOR\" data=\"wang2005\"/></custom>)")
+
+    def _checked(self, kv, allowed, entry):
+        extra = set(kv) - set(allowed)
+        if extra:
+            raise SceneError(f"{self.path}: '{entry}': unknown keys {sorted(extra)} (allowed: {sorted(allowed)})")
+        return kv
+
+    def _check_user_bias(self, i, name, what):
+        m = self.model
+        if int(m.actuator_biastype[i]) != int(mujoco.mjtBias.mjBIAS_USER) or m.actuator_gainprm[i, 0] != 0:
+            raise SceneError(f"{self.path}: {what} actuator '{name}' needs biastype=\"user\" and gainprm=\"0\" "
+                             f"(use the default class '{what}' of mjcf/mounts.xml)")
+
+    def _bind_mount(self, name: str, i: int, spec: str, entry: str) -> MountBinding:
+        m = self.model
+        cand = (self.path.parent / spec)
+        try:
+            model = load_model(cand if cand.suffix == ".toml" else spec)
+        except ParameterError as exc:
+            raise SceneError(f"{self.path}: '{entry}': {exc}") from None
+        if int(m.actuator_dyntype[i]) != int(mujoco.mjtDyn.mjDYN_USER):
+            raise SceneError(f"{self.path}: HDM actuator '{name}' must have dyntype=\"user\" (class 'hdm')")
+        self._check_user_bias(i, name, "hdm")
+        n = model.compiled.n_states
+        if m.actuator_actnum[i] != n:
+            raise SceneError(f"{self.path}: HDM actuator '{name}' declares actdim={m.actuator_actnum[i]} but mount "
+                             f"'{model.name}' has {n} states ({', '.join(model.compiled.state_names)}): set actdim=\"{n}\"")
+        trn = int(m.actuator_trntype[i])
+        if trn == int(mujoco.mjtTrn.mjTRN_SITE) and m.actuator_trnid[i, 1] < 0:
+            raise SceneError(f"{self.path}: HDM actuator '{name}' on a site needs a refsite (the mount's base frame)")
+        if trn not in (int(mujoco.mjtTrn.mjTRN_JOINT), int(mujoco.mjtTrn.mjTRN_SITE)):
+            raise SceneError(f"{self.path}: HDM actuator '{name}' needs a joint or site+refsite transmission")
+        kind = act.register_model(model)
+        return MountBinding(name, i, spec, model, kind, act_adr=int(m.actuator_actadr[i]))
+
+    def _check_integrator(self) -> None:
+        m = self.model
+        integ = int(m.opt.integrator)
+        name = ALLOWED_INTEGRATORS.get(integ)
+        if name is None:
+            raise SceneError(f"{self.path}: integrator {integ} is not supported with HDMs (use RK4)")
+        for b in self.mounts:
+            early = bool(m.actuator_actearly[b.actuator_id])
+            if name == "RK4" and early:
+                raise SceneError(f"{self.path}: HDM '{b.actuator}' sets actearly with RK4: RK4 already carries act in "
+                                 f"its stages and actearly makes it inconsistent; remove actearly")
+            if name != "RK4" and not early:
+                raise SceneError(f"{self.path}: integrator {name} advances act by explicit Euler after the force is "
+                                 f"computed, which lets the stiff fluid states diverge; use RK4 (recommended) or set "
+                                 f"actearly=\"true\" on HDM '{b.actuator}'")
+
+    # -- excitation -----------------------------------------------------------------------
+    def select_excitation(self, name: str | None) -> None:
+        """Apply a named ``excitation:`` override set (None: the file's base values)."""
+        self.excitation = name
+        self._drive = {k: dict(v) for k, v in self.drives.items()}
+        self._force = {k: dict(v) for k, v in self.forces.items()}
+        if name is not None:
+            if name not in self.excitations:
+                raise SceneError(f"{self.path}: no excitation '{name}' (have: {', '.join(self.excitations) or 'none'})")
+            for key, val in _kv(self.excitations[name], f"{self.path}: excitation '{name}'").items():
+                a, _, k = key.partition(".")
+                table = self._drive if a in self._drive else self._force if a in self._force else None
+                if table is None or k not in table[a]:
+                    raise SceneError(f"{self.path}: excitation '{name}': '{key}' is not a drive or force parameter")
+                table[a][k] = val
+
+    def set_drive(self, name: str, **values) -> None:
+        if name not in self._drive:
+            raise SceneError(f"{self.path}: no drive '{name}'")
+        self._drive[name].update(values)
+        self._write_params()
+
+    def set_force(self, name: str, **values) -> None:
+        if name not in self._force:
+            raise SceneError(f"{self.path}: no force '{name}'")
+        self._force[name].update(values)
+        self._write_params()
+
+    def _write_params(self) -> None:
+        m, d = self.model, self.data
+        for b in self.mounts:
+            m.actuator_dynprm[b.actuator_id, :3] = [act.MARK_HDM + b.kind, b.preload, 0.0]
+        mujoco.mj_kinematics(m, d)
+        for name, p in self._drive.items():
+            i = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, name)
+            j = int(m.actuator_trnid[i, 0])
+            body = int(m.jnt_bodyid[j])
+            mass = float(m.body_subtreemass[body])
+            axis = d.xaxis[j]
+            g = float(np.dot(m.opt.gravity, axis))
+            w = 2 * math.pi * p["servo_hz"]
+            m.actuator_dynprm[i, :10] = [act.MARK_DRIVE, mass, g, p["X"], p["f"], self._drive_z0.get(name, 0.0), p["sign"],
+                                         mass * w * w, 2 * mass * w, self._drive_static.get(name, 0.0)]
+        for name, p in self._force.items():
+            i = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, name)
+            m.actuator_dynprm[i, :5] = [act.MARK_FORCE, p["amp"], p["f"], p["t0"], p["offset"]]
+
+    # -- static equilibrium ---------------------------------------------------------------
+    def _driven_dofs(self) -> list[int]:
+        m = self.model
+        out = []
+        for name in self._drive:
+            i = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, name)
+            out.append(int(m.jnt_dofadr[m.actuator_trnid[i, 0]]))
+        return out
+
+    def _set_rest_act(self, d) -> None:
+        m = self.model
+        mujoco.mj_kinematics(m, d)
+        mujoco.mj_comPos(m, d)
+        mujoco.mj_tendon(m, d)
+        mujoco.mj_transmission(m, d)
+        for b in self.mounts:
+            L = float(d.actuator_length[b.actuator_id])
+            rest = b.model.rest(L, b.preload)
+            d.act[b.act_adr:b.act_adr + b.n_states] = b.model.initial_state(rest)
+
+    def solve_equilibrium(self):
+        """Static equilibrium under gravity, fluid at rest: qpos of the free DOFs, the HDM states.
+
+        Driven joints stay at their design position (their drive holds them). Each HDM's Table 2
+        column follows its static load (iterated to consistency).
+        """
+        m = self.model
+        d = mujoco.MjData(m)
+        driven = set(self._driven_dofs())
+        free = [k for k in range(m.nv) if k not in driven]
+        if m.nq != m.nv:
+            raise SceneError(f"{self.path}: free and ball joints are not supported (use slide and hinge joints)")
+        for b in self.mounts:
+            b.preload = max(0.0, b.preload)
+        self._drive_static = {}
+        self._write_params()
+        q = m.qpos0.copy()
+
+        def residual(qf):
+            d.qpos[:] = q
+            d.qpos[free] = qf
+            d.qvel[:] = 0.0
+            self._set_rest_act(d)
+            mujoco.mj_forward(m, d)
+            return d.qacc[free].copy()
+
+        qf = q[free].copy()
+        for _ in range(8):
+            if free:
+                sol = root(residual, qf, method="hybr", options={"xtol": 1e-13})
+                if not sol.success or np.abs(residual(sol.x)).max() > 1e-6:
+                    raise SceneError(f"{self.path}: static equilibrium not found ({sol.message}); check the mount "
+                                     f"rates and the masses")
+                qf = sol.x
+            residual(qf)
+            new = []
+            for b in self.mounts:
+                L = float(d.actuator_length[b.actuator_id])
+                f = -float(d.actuator_force[b.actuator_id])
+                if f < 0:
+                    raise SceneError(f"{self.path}: HDM '{b.actuator}' is in tension at equilibrium ({f:.1f} N): "
+                                     f"check its orientation (compression must be positive length)")
+                new.append(f)
+            changed = max(abs(f - b.preload) for f, b in zip(new, self.mounts))
+            for f, b in zip(new, self.mounts):
+                try:
+                    b.model.params.check_preload(f)
+                except ParameterError as exc:
+                    raise SceneError(f"{self.path}: HDM '{b.actuator}': static load {f:.1f} N: {exc}") from None
+                b.preload = f
+            self._write_params()
+            if changed < 1e-7:
+                break
+        residual(qf)
+        # what the drives must hold statically (the mounts' reaction on the driven bodies), found
+        # with the motion switched off (the 1 - cos profile starts with a nonzero acceleration)
+        saved = {k: v["X"] for k, v in self._drive.items()}
+        for v in self._drive.values():
+            v["X"] = 0.0
+        self._drive_z0 = {}
+        for name in self._drive:
+            i = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, name)
+            dof = int(m.jnt_dofadr[m.actuator_trnid[i, 0]])
+            self._drive_z0[name] = float(d.qpos[m.jnt_qposadr[m.actuator_trnid[i, 0]]])
+        self._write_params()
+        residual(qf)
+        M = np.zeros((m.nv, m.nv))
+        mujoco.mj_fullM(m, d, M)
+        for name in self._drive:
+            i = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, name)
+            dof = int(m.jnt_dofadr[m.actuator_trnid[i, 0]])
+            self._drive_static[name] = -float(M[dof] @ d.qacc)
+        for k, v in saved.items():
+            self._drive[k]["X"] = v
+        self._write_params()
+        residual(qf)
+        qpos, actv = d.qpos.copy(), d.act.copy()
+        k = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_KEY, "equilibrium")
+        if k >= 0:
+            m.key_qpos[k] = qpos
+            m.key_qvel[k] = 0.0
+            m.key_act[k] = actv
+        return qpos, actv
+
+    def reset(self) -> None:
+        """Back to the static equilibrium, at rest, time 0."""
+        d = self.data
+        mujoco.mj_resetData(self.model, d)
+        d.qpos[:] = self.equilibrium_qpos
+        d.act[:] = self.equilibrium_act
+        self._write_params()
+        mujoco.mj_forward(self.model, d)
+
+    # -- simulation -----------------------------------------------------------------------
+    def activate(self) -> None:
+        """Make sure the process-global callbacks are this scene's evaluation path."""
+        if act.installed_path() != self.eval_path or act._fast is None and self.eval_path == "fast" or (
+                self.eval_path == "fast" and act._fast[2] != len(act._models)):
+            act.install(self.eval_path)
+
+    def simulate(self, duration: float, *, record_every: int = 1, check_every: int = 50) -> SimulationResult:
+        """Step for ``duration`` seconds from the current state and record every ``record_every`` steps."""
+        self.activate()
+        m, d = self.model, self.data
+        n = int(round(duration / m.opt.timestep))
+        nrec = n // record_every + 1
+        L = np.empty((nrec, m.nu))
+        V = np.empty((nrec, m.nu))
+        F = np.empty((nrec, m.nu))
+        A = np.empty((nrec, m.na))
+        Q = np.empty((nrec, m.nq))
+        T = np.empty(nrec)
+        limits = [(b, 10 * max(abs(b.model.params.static_curve.x[-1]) if hasattr(b.model.params, "static_curve") else 0.05, 0.01))
+                  for b in self.mounts]
+        r = 0
+        for step in range(n + 1):
+            if step % record_every == 0:
+                T[r], L[r], V[r], F[r], A[r], Q[r] = d.time, d.actuator_length, d.actuator_velocity, d.actuator_force, d.act, d.qpos
+                r += 1
+            if step % check_every == 0 or step == n:
+                self._check(step, limits)
+            if step < n:
+                mujoco.mj_step(m, d)
+        mounts = {}
+        for b in self.mounts:
+            i, a = b.actuator_id, b.act_adr
+            x = A[:r, a:a + b.n_states]
+            u = b.model.inputs(v=V[:r, i], x=L[:r, i], preload=b.preload)
+            y = b.model.compiled.evaluate_outputs(0.0, x, u)
+            rec = {name: y[:, j] for j, name in enumerate(b.model.output_names)}
+            rec.update(deflection=L[:r, i].copy(), velocity=V[:r, i].copy(), force_mujoco=-F[:r, i])
+            mounts[b.actuator] = rec
+        others = {}
+        for i in range(m.nu):
+            name = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_ACTUATOR, i) or f"actuator{i}"
+            if name not in mounts:
+                others[name] = {"length": L[:r, i].copy(), "velocity": V[:r, i].copy(), "force": F[:r, i].copy()}
+        return SimulationResult(self.path.stem, T[:r].copy(), mounts, others, Q[:r].copy(), self.excitation)
+
+    def _check(self, step, limits) -> None:
+        d = self.data
+        bad_state = not (np.all(np.isfinite(d.qpos)) and np.all(np.isfinite(d.qvel)) and np.all(np.isfinite(d.act)))
+        for b, lim in limits:
+            L = d.actuator_length[b.actuator_id]
+            states = d.act[b.act_adr:b.act_adr + b.n_states]
+            if bad_state or not np.isfinite(L) or abs(L) > lim or not np.all(np.isfinite(states)):
+                raise SimulationDiverged(
+                    f"{self.path}: simulation diverged at step {step} (t = {d.time:.6g} s): HDM '{b.actuator}' "
+                    f"deflection {L:.4g} m{'' if np.all(np.isfinite(states)) else ', fluid states not finite'}. "
+                    f"Likely cause: timestep {self.model.opt.timestep:g} s too large for the mount's fastest mode "
+                    f"or the mass it carries; try a smaller timestep or RK4"
+                )
+        if bad_state:
+            raise SimulationDiverged(f"{self.path}: simulation diverged at step {step} (t = {d.time:.6g} s): NaN in the "
+                                     f"state; likely cause: timestep {self.model.opt.timestep:g} s too large")
+
+
+def load_scene(path, *, eval_path: str = "fast", excitation: str | None = None) -> Scene:
+    """Load an MJCF scene with HDM actuators (see the module docstring)."""
+    return Scene(path, eval_path=eval_path, excitation=excitation)
