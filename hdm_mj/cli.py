@@ -172,6 +172,28 @@ def _cmd_sweep(args) -> int:
     return 0
 
 
+def _cmd_simulate(args) -> int:
+    from .mj import load_scene
+    from .record import write_mounts_csv
+
+    if args.duration <= 0:
+        raise ParameterError(f"--duration {args.duration:g}: must be > 0 s")
+    scene = load_scene(args.scene, eval_path=args.path, excitation=args.excitation)
+    t0 = time.perf_counter()
+    res = scene.simulate(args.duration, record_every=args.record_every)
+    wall = time.perf_counter() - t0
+    print(f"{args.scene}: {args.duration:g} s simulated in {wall:.2f} s ({args.path} path, excitation "
+          f"{args.excitation or 'none'}, timestep {scene.model.opt.timestep:g} s)")
+    for b in scene.mounts:
+        r = res.mounts[b.actuator]
+        print(f"  HDM {b.actuator} ({b.model.name}): static load {b.preload:.1f} N; force {r['force'].min():.1f} to "
+              f"{r['force'].max():.1f} N; deflection {r['deflection'].min() * 1e3:.3f} to {r['deflection'].max() * 1e3:.3f} mm; "
+              f"|track flow| <= {np.abs(r['track_flow']).max() * 1e6:.2f} cm^3/s")
+    if args.out:
+        print(f"  wrote {write_mounts_csv(Path(args.out) / 'mounts.csv', res)}")
+    return 0
+
+
 def _cmd_demo(args) -> int:
     from .demo import run_demo
 
@@ -211,6 +233,15 @@ def build_parser() -> argparse.ArgumentParser:
     w.add_argument("--no-progress", action="store_true")
     w.set_defaults(func=_cmd_sweep)
 
+    m = sub.add_parser("simulate", help="run a MuJoCo scene and write per-mount time histories")
+    m.add_argument("scene", help="MJCF scene file (e.g. scenes/powertrain_idle.xml)")
+    m.add_argument("--duration", type=float, required=True, help="seconds of simulated time")
+    m.add_argument("--out", help="folder for mounts.csv")
+    m.add_argument("--excitation", help="a named excitation of the scene (e.g. idle, road, tipin)")
+    m.add_argument("--path", choices=("fast", "python"), default="fast", help="mount evaluation path (default fast)")
+    m.add_argument("--record-every", type=int, default=1, help="record every N steps (default 1)")
+    m.set_defaults(func=_cmd_simulate)
+
     d = sub.add_parser("demo", help="the main job on the bundled default mount")
     d.add_argument("--out", default="hdm-mj-out", help="output folder (default: hdm-mj-out)")
     d.set_defaults(func=_cmd_demo)
@@ -224,6 +255,11 @@ def main(argv: list[str] | None = None) -> int:
     except ParameterError as exc:
         print(f"hdm-mj {args.command}: {exc}", file=sys.stderr)
         return 2
+    except RuntimeError as exc:  # a diverged simulation names its step, mount and cause
+        if type(exc).__name__ != "SimulationDiverged":
+            raise
+        print(f"hdm-mj {args.command}: {exc}", file=sys.stderr)
+        return 3
 
 
 if __name__ == "__main__":  # pragma: no cover

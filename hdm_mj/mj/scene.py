@@ -20,7 +20,6 @@ from pathlib import Path
 
 import mujoco
 import numpy as np
-from scipy.optimize import root
 
 from ..mount import MountModel, ParameterError, load_model
 from . import actuator as act
@@ -300,11 +299,7 @@ class Scene:
         qf = q[free].copy()
         for _ in range(8):
             if free:
-                sol = root(residual, qf, method="hybr", options={"xtol": 1e-13})
-                if not sol.success or np.abs(residual(sol.x)).max() > 1e-6:
-                    raise SceneError(f"{self.path}: static equilibrium not found ({sol.message}); check the mount "
-                                     f"rates and the masses")
-                qf = sol.x
+                qf = self._newton(residual, qf)
             residual(qf)
             new = []
             for b in self.mounts:
@@ -355,6 +350,30 @@ class Scene:
             m.key_act[k] = actv
         return qpos, actv
 
+    def _newton(self, residual, x, *, max_step: float = 2e-3, tol: float = 1e-10, iterations: int = 100):
+        """Damped Newton on the free DOFs' accelerations (steps limited to 2 mm or 2 mrad, so the
+        iterate stays inside the mounts' tables)."""
+        h = 1e-7
+        r = residual(x)
+        for _ in range(iterations):
+            if np.abs(r).max() < tol:
+                return x
+            J = np.empty((len(x), len(x)))
+            for k in range(len(x)):
+                e = np.zeros(len(x))
+                e[k] = h
+                J[:, k] = (residual(x + e) - residual(x - e)) / (2 * h)
+            try:
+                dx = -np.linalg.solve(J, r)
+            except np.linalg.LinAlgError:
+                raise SceneError(f"{self.path}: static equilibrium: singular stiffness (a DOF without mount "
+                                 f"support?)") from None
+            scale = max(1.0, np.abs(dx).max() / max_step)
+            x = x + dx / scale
+            r = residual(x)
+        raise SceneError(f"{self.path}: static equilibrium not found (residual acceleration {np.abs(r).max():.3g}); "
+                         f"check the mount rates, positions and the masses")
+
     def reset(self) -> None:
         """Back to the static equilibrium, at rest, time 0."""
         d = self.data
@@ -385,6 +404,7 @@ class Scene:
         T = np.empty(nrec)
         limits = [(b, 10 * max(abs(b.model.params.static_curve.x[-1]) if hasattr(b.model.params, "static_curve") else 0.05, 0.01))
                   for b in self.mounts]
+        mujoco.mj_forward(m, d)  # derived quantities of the current state (after mj_setState, say)
         r = 0
         for step in range(n + 1):
             if step % record_every == 0:
@@ -399,7 +419,7 @@ class Scene:
             i, a = b.actuator_id, b.act_adr
             x = A[:r, a:a + b.n_states]
             u = b.model.inputs(v=V[:r, i], x=L[:r, i], preload=b.preload)
-            y = b.model.compiled.evaluate_outputs(0.0, x, u)
+            _, y = b.model.compiled.evaluate_many(T[:r], x, u)
             rec = {name: y[:, j] for j, name in enumerate(b.model.output_names)}
             rec.update(deflection=L[:r, i].copy(), velocity=V[:r, i].copy(), force_mujoco=-F[:r, i])
             mounts[b.actuator] = rec

@@ -187,6 +187,20 @@ class CompiledNetwork:
             return np.array(self.out(t, x.tolist(), u.tolist()))
         return self._batch(self.out, t, x, u)
 
+    def evaluate_many(self, t, x, u) -> tuple[np.ndarray, np.ndarray]:
+        """Derivatives and outputs for N cases ``(N, n)`` / ``(N, nu)`` through the numba kernel.
+
+        The fast way to post-process long records; same equations as :meth:`derivatives`.
+        """
+        x = np.ascontiguousarray(np.asarray(x, dtype=float).T)
+        u = np.ascontiguousarray(np.asarray(u, dtype=float).T)
+        n = x.shape[1]
+        t = np.ascontiguousarray(np.broadcast_to(np.asarray(t, dtype=float), (n,)))
+        dx = np.empty((self.n_states, n))
+        y = np.empty((len(self.outputs), n))
+        self.njit().kernel_many(t, x, u, dx, y)
+        return dx.T, y.T
+
     def signals(self, t, x, u=None) -> dict[str, np.ndarray | float]:
         """Every variable of the network (bond efforts and flows, states, moduli) by name."""
         x, u = self._prep(x, u)

@@ -5,7 +5,8 @@ A law with branches (regimes, tables, contact) is clearest and fastest written f
 everywhere:
 
 - single-state Python evaluation calls the plain function;
-- batch evaluation (numpy arrays) calls a numba ufunc made from it on first use;
+- batch evaluation (numpy arrays) maps it over the elements (``np.vectorize``: about 1 us per
+  element, no compilation; for large batches use the compiled ``kernel_many``);
 - the compiled kernels call the numba-compiled scalar function (a few ns, no allocation).
 
 Laws written with numpy array operations (``np.abs``, arithmetic) need no wrapper.
@@ -26,23 +27,14 @@ class ScalarLaw:
     def __init__(self, fn):
         self.fn = fn
         self.nargs = len(inspect.signature(fn).parameters)
-        self._ufunc = None
+        self._mapped = np.vectorize(fn, otypes=[float])
         self.__name__ = getattr(fn, "__name__", "law")
         self.__doc__ = fn.__doc__
-
-    @property
-    def ufunc(self):
-        if self._ufunc is None:
-            import numba
-
-            sig = "float64(" + ", ".join(["float64"] * self.nargs) + ")"
-            self._ufunc = numba.vectorize([sig], nopython=True)(self.fn)
-        return self._ufunc
 
     def __call__(self, *args):
         for a in args:
             if isinstance(a, np.ndarray) and a.ndim > 0:
-                return self.ufunc(*args)
+                return self._mapped(*args)
         return self.fn(*args)
 
     def __repr__(self) -> str:

@@ -72,3 +72,25 @@ def write_history_csv(path, dyn) -> Path:
         "force_N": o["force"], "p_upper_kPa": o["p_upper"] / 1e3, "p_lower_kPa": o["p_lower"] / 1e3,
         "track_flow_cm3_per_s": o["track_flow"] * 1e6,
     })
+
+
+def write_mounts_csv(path, result) -> Path:
+    """A scene's time histories (``hdm_mj.mj.SimulationResult``) in mm, N, kPa, cm^3/s.
+
+    One column group per HDM (deflection, velocity, force, chamber pressures, track flow, chamber
+    volumes) and per other actuator (length and force).
+    """
+    cols: dict[str, np.ndarray] = {"t_s": result.time}
+    for name, r in result.mounts.items():
+        cols[f"{name}_deflection_mm"] = r["deflection"] * 1e3
+        cols[f"{name}_velocity_mm_per_s"] = r["velocity"] * 1e3
+        cols[f"{name}_force_N"] = r["force"]
+        cols[f"{name}_p_upper_kPa"] = r["p_upper"] / 1e3
+        cols[f"{name}_p_lower_kPa"] = r["p_lower"] / 1e3
+        cols[f"{name}_track_flow_cm3_per_s"] = r["track_flow"] * 1e6
+        cols[f"{name}_v_upper_cm3"] = r["v_upper"] * 1e6
+        cols[f"{name}_v_lower_cm3"] = r["v_lower"] * 1e6
+    for name, r in result.actuators.items():
+        cols[f"{name}_length_mm"] = r["length"] * 1e3
+        cols[f"{name}_force_N"] = r["force"]
+    return write_csv(path, cols)

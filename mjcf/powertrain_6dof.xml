@@ -1,0 +1,47 @@
+<!-- A 6-DOF powertrain on three mounts, from the public example data in the project's field notes:
+     139.5 kg, inertia tensor entries [[8.493, -1.187, -0.368], [-1.187, 3.505, 1.476],
+     [-0.368, 1.476, 7.147]] kg m^2 about the CG (tensor convention: off-diagonals are the tensor
+     entries I_xy = -sum m x y, as MuJoCo's fullinertia expects), mounts at (-13.5, 389, 203),
+     (424, -92, -175), (-182, -454, -68) mm from the CG with local rates [91, 200, 512.95],
+     [147, 61, 140], [80, 156, 150] kN/m, local axes along the vehicle axes (x forward = crank axis).
+     Mount m1 is the hydromount: its axial (z) rate is the wang2005 HDM (155 N/mm static, not the
+     example's 512.95 kN/m), its lateral rates are rubber. Rubber damping: loss angle 5 deg at 15 Hz.
+     The powertrain sits on slide joints x, y, z and hinges roll (x), pitch (y), yaw (z) at its CG;
+     the mount bases are on a heavy subframe that a drive can shake vertically (road shake). -->
+<mujoco>
+  <worldbody>
+    <body name="subframe" pos="0 0 0.5">
+      <joint name="subframe_z" type="slide" axis="0 0 1"/>
+      <geom name="subframe" type="box" size="0.5 0.55 0.01" pos="0 0 -0.25" mass="1e5" rgba="0.35 0.35 0.4 1"/>
+      <site name="m1_base" pos="-0.0135 0.3890 0.2030" size="0.012" rgba="0.2 0.2 0.2 1"/>
+      <site name="m2_base" pos="0.4240 -0.0920 -0.1750" size="0.012" rgba="0.2 0.2 0.2 1"/>
+      <site name="m3_base" pos="-0.1820 -0.4540 -0.0680" size="0.012" rgba="0.2 0.2 0.2 1"/>
+    </body>
+    <body name="powertrain" pos="0 0 0.5">
+      <joint name="x" type="slide" axis="1 0 0"/>
+      <joint name="y" type="slide" axis="0 1 0"/>
+      <joint name="z" type="slide" axis="0 0 1"/>
+      <joint name="roll" type="hinge" axis="1 0 0"/>
+      <joint name="pitch" type="hinge" axis="0 1 0"/>
+      <joint name="yaw" type="hinge" axis="0 0 1"/>
+      <inertial pos="0 0 0" mass="139.5" fullinertia="8.493 3.505 7.147 -1.187 -0.368 1.476"/>
+      <geom name="engine_block" type="box" size="0.28 0.33 0.2" contype="0" conaffinity="0" mass="0" rgba="0.3 0.5 0.7 0.6"/>
+      <site name="m1_top" pos="-0.0135 0.3890 0.2030" size="0.012" rgba="0.9 0.6 0.1 1"/>
+      <site name="m2_top" pos="0.4240 -0.0920 -0.1750" size="0.012" rgba="0.9 0.6 0.1 1"/>
+      <site name="m3_top" pos="-0.1820 -0.4540 -0.0680" size="0.012" rgba="0.9 0.6 0.1 1"/>
+    </body>
+  </worldbody>
+  <actuator>
+    <general name="m1_x" class="rubber_mount" site="m1_top" refsite="m1_base" gear="1 0 0 0 0 0" biasprm="0 -91000 -84.4738"/>
+    <general name="m1_y" class="rubber_mount" site="m1_top" refsite="m1_base" gear="0 1 0 0 0 0" biasprm="0 -200000 -185.657"/>
+    <general name="m1_hdm" class="hdm" site="m1_top" refsite="m1_base" gear="0 0 -1 0 0 0" actdim="8"/>
+    <general name="m2_x" class="rubber_mount" site="m2_top" refsite="m2_base" gear="1 0 0 0 0 0" biasprm="0 -147000 -136.458"/>
+    <general name="m2_y" class="rubber_mount" site="m2_top" refsite="m2_base" gear="0 1 0 0 0 0" biasprm="0 -61000 -56.6253"/>
+    <general name="m2_z" class="rubber_mount" site="m2_top" refsite="m2_base" gear="0 0 1 0 0 0" biasprm="0 -140000 -129.96"/>
+    <general name="m3_x" class="rubber_mount" site="m3_top" refsite="m3_base" gear="1 0 0 0 0 0" biasprm="0 -80000 -74.2627"/>
+    <general name="m3_y" class="rubber_mount" site="m3_top" refsite="m3_base" gear="0 1 0 0 0 0" biasprm="0 -156000 -144.812"/>
+    <general name="m3_z" class="rubber_mount" site="m3_top" refsite="m3_base" gear="0 0 1 0 0 0" biasprm="0 -150000 -139.243"/>
+    <general name="shaker" class="drive" joint="subframe_z"/>
+    <general name="crank_torque" class="force" joint="roll"/>
+  </actuator>
+</mujoco>
