@@ -107,6 +107,13 @@ def _cmd_harmonic(args) -> int:
         print(f"  wrote {write_history_csv(out / 'harmonic.csv', d)}")
         print(f"  wrote {plot_histories(out / 'harmonic.png', [d])}")
         print(f"  wrote {plot_loops(out / 'loop.png', [d])}")
+        if args.rerun:
+            from .record.rerun import write_dynamic_test_rrd
+
+            p = write_dynamic_test_rrd(out / "harmonic.rrd", d, metadata=versions())
+            print(f"  wrote {p}   (open: rerun {p})")
+    elif args.rerun:
+        raise ParameterError("--rerun needs --out DIR (the recording is written to DIR/harmonic.rrd)")
     return 0
 
 
@@ -172,6 +179,12 @@ def _cmd_sweep(args) -> int:
     return 0
 
 
+def rerun_settings(timestep: float) -> tuple[int, int]:
+    """(pose_every, stride) for a recording: poses at ~30 frames per simulated second, series at
+    2 kHz or more (every step when the timestep is coarser)."""
+    return max(1, round(1.0 / (30.0 * timestep))), max(1, int(1.0 / (2000.0 * timestep)))
+
+
 def _cmd_simulate(args) -> int:
     from .mj import load_scene
     from .record import write_mounts_csv
@@ -180,7 +193,8 @@ def _cmd_simulate(args) -> int:
         raise ParameterError(f"--duration {args.duration:g}: must be > 0 s")
     scene = load_scene(args.scene, eval_path=args.path, excitation=args.excitation)
     t0 = time.perf_counter()
-    res = scene.simulate(args.duration, record_every=args.record_every)
+    pose_every = None if (args.no_rerun or not args.out) else rerun_settings(scene.model.opt.timestep)[0]
+    res = scene.simulate(args.duration, record_every=args.record_every, pose_every=pose_every)
     wall = time.perf_counter() - t0
     print(f"{args.scene}: {args.duration:g} s simulated in {wall:.2f} s ({args.path} path, excitation "
           f"{args.excitation or 'none'}, timestep {scene.model.opt.timestep:g} s)")
@@ -191,7 +205,31 @@ def _cmd_simulate(args) -> int:
               f"|track flow| <= {np.abs(r['track_flow']).max() * 1e6:.2f} cm^3/s")
     if args.out:
         print(f"  wrote {write_mounts_csv(Path(args.out) / 'mounts.csv', res)}")
+        if not args.no_rerun:
+            print(f"  wrote {record_scene(scene, res, Path(args.out) / 'run.rrd', args.scene)}   (open: rerun {Path(args.out) / 'run.rrd'})")
     return 0
+
+
+def versions() -> dict[str, str]:
+    import mujoco
+    import numpy
+    import rerun
+
+    from . import __version__
+
+    return {"hdm_mj": __version__, "mujoco": mujoco.__version__, "rerun_sdk": rerun.__version__, "numpy": numpy.__version__}
+
+
+def record_scene(scene, res, path: Path, scene_name) -> Path:
+    """The run's rerun recording; the simulation must have recorded poses (``pose_every``)."""
+    from .record.rerun import write_simulation_rrd
+
+    _, stride = rerun_settings(scene.model.opt.timestep)
+    meta = {"scene": str(scene_name), "excitation": scene.excitation or "none",
+            "mounts": ", ".join(f"{b.actuator}={b.spec} ({b.preload:.1f} N static)" for b in scene.mounts),
+            "timestep_s": f"{scene.model.opt.timestep:g}", **versions()}
+    return write_simulation_rrd(path, res, geometry=scene.geometry(), metadata=meta, stride=stride,
+                                drives=list(scene.drives), sources=list(scene.forces))
 
 
 def _cmd_demo(args) -> int:
@@ -221,6 +259,7 @@ def build_parser() -> argparse.ArgumentParser:
     h.add_argument("--amp", type=float, default=1.0, help="amplitude X in mm (half peak-to-peak; default 1)")
     h.add_argument("--preload", type=float, default=800.0, help="N (default 800)")
     h.add_argument("--out", help="folder for harmonic.csv and figures")
+    h.add_argument("--rerun", action="store_true", help="also write DIR/harmonic.rrd")
     h.set_defaults(func=_cmd_harmonic)
 
     w = sub.add_parser("sweep", help="complex stiffness over frequencies x amplitudes x preloads")
@@ -240,6 +279,7 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("--excitation", help="a named excitation of the scene (e.g. idle, road, tipin)")
     m.add_argument("--path", choices=("fast", "python"), default="fast", help="mount evaluation path (default fast)")
     m.add_argument("--record-every", type=int, default=1, help="record every N steps (default 1)")
+    m.add_argument("--no-rerun", action="store_true", help="do not write DIR/run.rrd")
     m.set_defaults(func=_cmd_simulate)
 
     d = sub.add_parser("demo", help="the main job on the bundled default mount")

@@ -65,6 +65,8 @@ class SimulationResult:
     actuators: dict[str, dict[str, np.ndarray]]
     qpos: np.ndarray
     excitation: str | None = None
+    steps: np.ndarray | None = None  # step index of each record
+    poses: dict | None = None  # body poses and mount force vectors per display frame
 
 
 def _texts(m) -> dict[str, str]:
@@ -390,8 +392,39 @@ class Scene:
                 self.eval_path == "fast" and act._fast[2] != len(act._models)):
             act.install(self.eval_path)
 
-    def simulate(self, duration: float, *, record_every: int = 1, check_every: int = 50) -> SimulationResult:
-        """Step for ``duration`` seconds from the current state and record every ``record_every`` steps."""
+    def geometry(self) -> list[dict]:
+        """Every visible geom as plain data (body, name, type, size, pos, quat wxyz, rgba), for drawing."""
+        m = self.model
+        out = []
+        for g in range(m.ngeom):
+            if m.geom_rgba[g, 3] == 0:
+                continue
+            body = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY, int(m.geom_bodyid[g])) or "world"
+            out.append({
+                "body": body, "name": mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_GEOM, g) or f"geom{g}",
+                "type": mujoco.mjtGeom(int(m.geom_type[g])).name[len("mjGEOM_"):].lower(),
+                "size": m.geom_size[g].copy(), "pos": m.geom_pos[g].copy(), "quat": m.geom_quat[g].copy(),
+                "rgba": m.geom_rgba[g].copy(),
+            })
+        return out
+
+    def _mount_sites(self) -> dict[str, list[int]]:
+        """Mount top sites and the actuators acting through each (for force arrows)."""
+        m = self.model
+        sites: dict[str, list[int]] = {}
+        for i in range(m.nu):
+            if int(m.actuator_trntype[i]) == int(mujoco.mjtTrn.mjTRN_SITE) and m.actuator_trnid[i, 1] >= 0:
+                name = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_SITE, int(m.actuator_trnid[i, 0]))
+                sites.setdefault(name, []).append(i)
+        return sites
+
+    def simulate(self, duration: float, *, record_every: int = 1, check_every: int = 50,
+                 pose_every: int | None = None) -> SimulationResult:
+        """Step for ``duration`` seconds from the current state and record every ``record_every`` steps.
+
+        With ``pose_every``, body poses and mount force vectors (on the mounted body, world frame)
+        are recorded every ``pose_every`` steps too, for 3D review.
+        """
         self.activate()
         m, d = self.model, self.data
         n = int(round(duration / m.opt.timestep))
@@ -405,11 +438,30 @@ class Scene:
         limits = [(b, 10 * max(abs(b.model.params.static_curve.x[-1]) if hasattr(b.model.params, "static_curve") else 0.05, 0.01))
                   for b in self.mounts]
         mujoco.mj_forward(m, d)  # derived quantities of the current state (after mj_setState, say)
+        sites = self._mount_sites()
+        site_ids = {k: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, k) for k in sites}
+        frames: dict[str, list] = {"step": [], "time": [], "xpos": [], "xquat": [], "site_pos": [], "site_force": []}
         r = 0
         for step in range(n + 1):
             if step % record_every == 0:
                 T[r], L[r], V[r], F[r], A[r], Q[r] = d.time, d.actuator_length, d.actuator_velocity, d.actuator_force, d.act, d.qpos
                 r += 1
+            if pose_every and step % pose_every == 0:
+                mujoco.mj_kinematics(m, d)  # poses of this state (after mj_step they lag a step)
+                frames["step"].append(step)
+                frames["time"].append(d.time)
+                frames["xpos"].append(d.xpos.copy())
+                frames["xquat"].append(d.xquat.copy())
+                pos, force = [], []
+                for k, acts in sites.items():
+                    pos.append(d.site_xpos[site_ids[k]].copy())
+                    f = np.zeros(3)
+                    for i in acts:
+                        ref = int(m.actuator_trnid[i, 1])
+                        f += d.actuator_force[i] * (d.site_xmat[ref].reshape(3, 3) @ m.actuator_gear[i, :3])
+                    force.append(f)
+                frames["site_pos"].append(pos)
+                frames["site_force"].append(force)
             if step % check_every == 0 or step == n:
                 self._check(step, limits)
             if step < n:
@@ -428,7 +480,17 @@ class Scene:
             name = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_ACTUATOR, i) or f"actuator{i}"
             if name not in mounts:
                 others[name] = {"length": L[:r, i].copy(), "velocity": V[:r, i].copy(), "force": F[:r, i].copy()}
-        return SimulationResult(self.path.stem, T[:r].copy(), mounts, others, Q[:r].copy(), self.excitation)
+        poses = None
+        if pose_every:
+            poses = {
+                "step": np.array(frames["step"]), "time": np.array(frames["time"]),
+                "bodies": [mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY, b) or "world" for b in range(m.nbody)],
+                "xpos": np.array(frames["xpos"]), "xquat": np.array(frames["xquat"]), "sites": list(sites),
+                "site_pos": np.array(frames["site_pos"]).reshape(len(frames["step"]), len(sites), 3),
+                "site_force": np.array(frames["site_force"]).reshape(len(frames["step"]), len(sites), 3),
+            }
+        return SimulationResult(self.path.stem, T[:r].copy(), mounts, others, Q[:r].copy(), self.excitation,
+                                steps=np.arange(r) * record_every, poses=poses)
 
     def _check(self, step, limits) -> None:
         d = self.data

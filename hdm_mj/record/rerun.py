@@ -1,0 +1,209 @@
+"""Rerun recordings of simulation results (rerun-sdk 0.41, pinned: .rrd files are version bound).
+
+Takes plain arrays and metadata: per-mount time series, excitation signals, body geometry and
+poses, mount force vectors. Everything is sent columnar in blocks (the row API costs ~50 us per
+sample) on two timelines, ``sim_time`` (a duration) and ``step``, with a blueprint embedded: a 3D
+view of the bodies and time-series panels grouped by quantity, units in the names.
+"""
+
+from __future__ import annotations
+
+import os
+import uuid
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["write_simulation_rrd", "write_dynamic_test_rrd", "MOUNT_SERIES", "new_run_id"]
+
+#: per-mount quantity -> (entity leaf, series names, scale from SI, panel)
+MOUNT_SERIES = {
+    "force": ("force", ["force [N]"], 1.0, "Forces [N]"),
+    "deflection": ("deflection", ["deflection [mm]"], 1e3, "Deflections [mm]"),
+    "velocity": ("velocity", ["velocity [mm/s]"], 1e3, "Velocities [mm/s]"),
+    "pressure": ("pressure", ["upper [kPa]", "lower [kPa]"], 1e-3, "Chamber pressures [kPa]"),
+    "track_flow": ("track_flow", ["track flow [cm^3/s]"], 1e6, "Track flow [cm^3/s]"),
+    "volume": ("volume", ["upper [cm^3]", "lower [cm^3]"], 1e6, "Chamber volumes [cm^3]"),
+}
+BLOCK = 50_000  # rows per send_columns call
+
+
+def new_run_id() -> str:
+    return uuid.uuid4().hex
+
+
+def _ns(t) -> np.ndarray:
+    # integer nanoseconds: float durations are truncated by rerun (1 ns off on some stamps)
+    return np.round(np.asarray(t, dtype=float) * 1e9).astype(np.int64).astype("timedelta64[ns]")
+
+
+def _send(rec, path, steps, times_ns, values):
+    import rerun as rr
+
+    values = np.asarray(values, dtype=float)
+    for a in range(0, len(steps), BLOCK):
+        b = a + BLOCK
+        rec.send_columns(path, indexes=[rr.TimeColumn("step", sequence=steps[a:b]),
+                                        rr.TimeColumn("sim_time", duration=times_ns[a:b])],
+                         columns=rr.Scalars.columns(scalars=values[a:b]))
+
+
+def _blueprint(panels: list[tuple[str, list[str]]], with_3d: bool):
+    import rerun.blueprint as rrb
+
+    # explicit entity lists: rerun's content expressions take a trailing /** but no mid-path *
+    series = [rrb.TimeSeriesView(origin="/", contents=contents, name=name) for name, contents in panels if contents]
+    grid = rrb.Grid(*series)
+    top = rrb.Horizontal(rrb.Spatial3DView(origin="/world", name="Powertrain"), grid, column_shares=[2, 3]) if with_3d else grid
+    return rrb.Blueprint(top, rrb.TimePanel(timeline="sim_time"), collapse_panels=True)
+
+
+def _atomic_save(path: Path, application_id: str, run_id: str, blueprint, fill) -> Path:
+    import rerun as rr
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        rec = rr.RecordingStream(application_id, recording_id=run_id)
+        rec.save(str(tmp), default_blueprint=blueprint)
+        fill(rec)
+        rec.flush()
+        rec.disconnect()
+        os.replace(tmp, path)
+    except BaseException:
+        if tmp.exists():
+            tmp.unlink()
+        raise
+    return path
+
+
+def _metadata(rec, meta: dict[str, str]) -> None:
+    import rerun as rr
+
+    lines = [f"- **{k}**: {v}" for k, v in meta.items()]
+    rec.log("meta", rr.TextDocument("\n".join(lines), media_type="text/markdown"), static=True)
+    rec.send_property("hdm_mj", rr.AnyValues(**{k: str(v) for k, v in meta.items()}))
+
+
+def _geometry(rec, geoms: list[dict]) -> None:
+    import rerun as rr
+
+    rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
+    for g in geoms:
+        p = f"world/{g['body']}/{g['name']}"
+        w, x, y, z = g["quat"]
+        rec.log(p, rr.Transform3D(translation=g["pos"], quaternion=[x, y, z, w]), static=True)
+        color = (np.asarray(g["rgba"]) * 255).astype(np.uint8)
+        s = g["size"]
+        if g["type"] == "box":
+            rec.log(p, rr.Boxes3D(half_sizes=[s[:3]], colors=[color]), static=True)
+        elif g["type"] == "sphere":
+            rec.log(p, rr.Ellipsoids3D(half_sizes=[[s[0]] * 3], colors=[color]), static=True)
+        elif g["type"] == "cylinder":
+            rec.log(p, rr.Cylinders3D(lengths=[2 * s[1]], radii=[s[0]], colors=[color]), static=True)
+        elif g["type"] == "capsule":
+            rec.log(p, rr.Capsules3D(lengths=[2 * s[1]], radii=[s[0]], translations=[[0, 0, -s[1]]], colors=[color]),
+                    static=True)
+
+
+def _poses(rec, poses: dict, arrow_scale: float) -> None:
+    import rerun as rr
+
+    steps = np.asarray(poses["step"], dtype=np.int64)
+    tns = _ns(poses["time"])
+    idx = [rr.TimeColumn("step", sequence=steps), rr.TimeColumn("sim_time", duration=tns)]
+    for b, name in enumerate(poses["bodies"]):
+        if name == "world":
+            continue
+        q = poses["xquat"][:, b]
+        rec.send_columns(f"world/{name}", indexes=idx, columns=rr.Transform3D.columns(
+            translation=poses["xpos"][:, b], quaternion=q[:, [1, 2, 3, 0]]))
+    if poses["sites"]:
+        n, k = poses["site_pos"].shape[:2]
+        rec.log("world/mount_forces", rr.Arrows3D.from_fields(labels=poses["sites"]), static=True)
+        rec.send_columns("world/mount_forces", indexes=idx, columns=rr.Arrows3D.columns(
+            origins=poses["site_pos"].reshape(-1, 3), vectors=(poses["site_force"] * arrow_scale).reshape(-1, 3)
+        ).partition([k] * n))
+
+
+def write_simulation_rrd(path, result, *, geometry: list[dict] | None = None, metadata: dict[str, str] | None = None,
+                         run_id: str | None = None, arrow_scale: float = 1e-4, stride: int = 1, drives=(), sources=()) -> Path:
+    """A scene run (``hdm_mj.mj.SimulationResult``-like: time, steps, mounts, actuators, poses) to .rrd.
+
+    HDM series go to ``/mount/<name>/<quantity>``, the other actuators' forces to
+    ``/mount/<name>/force`` (rubber mounts) or ``/excitation/<name>/...`` (drives and force
+    sources, named in ``drives`` and ``sources``). ``stride`` logs every n-th record (the CLI keeps 2 kHz or more). Arrows: mount force
+    on the mounted body, ``arrow_scale`` m per N.
+    """
+    import rerun as rr
+
+    run_id = run_id or new_run_id()
+    sel = slice(None, None, max(1, int(stride)))
+    steps = np.asarray(result.steps if result.steps is not None else np.arange(len(result.time)), dtype=np.int64)[sel]
+    tns = _ns(result.time[sel])
+    meta = {"run_id": run_id, **(metadata or {})}
+    drives = set(drives)
+    sources = set(sources)
+
+    def fill(rec):
+        _metadata(rec, meta)
+        for name, r in result.mounts.items():
+            base = f"mount/{name}"
+            for key, values in (("force", r["force"]), ("deflection", r["deflection"]), ("velocity", r["velocity"]),
+                                ("pressure", np.column_stack([r["p_upper"], r["p_lower"]])),
+                                ("track_flow", r["track_flow"]), ("volume", np.column_stack([r["v_upper"], r["v_lower"]]))):
+                leaf, names, scale, _ = MOUNT_SERIES[key]
+                rec.log(f"{base}/{leaf}", rr.SeriesLines(names=[f"{name} {n}" for n in names]), static=True)
+                _send(rec, f"{base}/{leaf}", steps, tns, np.asarray(values)[sel] * scale)
+        for name, r in result.actuators.items():
+            if name in drives:
+                rec.log(f"excitation/{name}/position", rr.SeriesLines(names=[f"{name} position [mm]"]), static=True)
+                _send(rec, f"excitation/{name}/position", steps, tns, r["length"][sel] * 1e3)
+            elif name in sources:
+                rec.log(f"excitation/{name}/signal", rr.SeriesLines(names=[f"{name} [N or N m]"]), static=True)
+                _send(rec, f"excitation/{name}/signal", steps, tns, r["force"][sel])
+            else:
+                rec.log(f"mount/{name}/force", rr.SeriesLines(names=[f"{name} force [N]"]), static=True)
+                _send(rec, f"mount/{name}/force", steps, tns, -r["force"][sel])
+        if geometry:
+            _geometry(rec, geometry)
+        if result.poses is not None:
+            _poses(rec, result.poses, arrow_scale)
+
+    hdms = list(result.mounts)
+    rubber = [n for n in result.actuators if n not in drives and n not in sources]
+    panels = []
+    for leaf, _, _, panel in MOUNT_SERIES.values():
+        if leaf == "velocity":
+            continue
+        names = hdms + rubber if leaf == "force" else hdms
+        panels.append((panel, [f"/mount/{n}/{leaf}" for n in names]))
+    panels.append(("Excitation forces [N, N m]", [f"/excitation/{n}/signal" for n in result.actuators if n in sources]))
+    panels.append(("Base motion [mm]", [f"/excitation/{n}/position" for n in result.actuators if n in drives]))
+    return _atomic_save(Path(path), "hdm_mj", run_id, _blueprint(panels, geometry is not None), fill)
+
+
+def write_dynamic_test_rrd(path, dyn, *, metadata: dict[str, str] | None = None, run_id: str | None = None) -> Path:
+    """A rig dynamic test (``hdm_mj.rig.DynamicTestResult``-like) to .rrd, under ``/mount/<mount>/``."""
+    import rerun as rr
+
+    run_id = run_id or new_run_id()
+    steps = np.arange(len(dyn.t), dtype=np.int64)
+    tns = _ns(dyn.t - dyn.t[0])
+    o = dyn.outputs
+    meta = {"run_id": run_id, "mount": dyn.mount, "frequency_Hz": f"{dyn.freq_hz:g}", "amplitude_mm": f"{dyn.amp_m * 1e3:g}",
+            "preload_N": f"{dyn.preload_n:g}", **(metadata or {})}
+
+    def fill(rec):
+        _metadata(rec, meta)
+        base = f"mount/{dyn.mount}"
+        for key, values in (("force", o["force"]), ("deflection", dyn.deflection), ("velocity", dyn.velocity),
+                            ("pressure", np.column_stack([o["p_upper"], o["p_lower"]])), ("track_flow", o["track_flow"]),
+                            ("volume", np.column_stack([o["v_upper"], o["v_lower"]]))):
+            leaf, names, scale, _ = MOUNT_SERIES[key]
+            rec.log(f"{base}/{leaf}", rr.SeriesLines(names=names), static=True)
+            _send(rec, f"{base}/{leaf}", steps, tns, np.asarray(values) * scale)
+
+    panels = [(panel, [f"/mount/{dyn.mount}/{leaf}"]) for leaf, _, _, panel in MOUNT_SERIES.values()]
+    return _atomic_save(Path(path), "hdm_mj", run_id, _blueprint(panels, False), fill)
