@@ -9,7 +9,6 @@ real-time factors.
 
 from __future__ import annotations
 
-import re
 import time
 from pathlib import Path
 
@@ -18,24 +17,10 @@ import numpy as np
 
 from hdm_mj.mj import actuator as act
 from hdm_mj.mj import load_scene
+from hdm_mj.pms import rubber_equivalent
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENE = ROOT / "scenes" / "powertrain_idle.xml"
-PART = ROOT / "mjcf" / "powertrain_6dof.xml"
-
-
-def linear_variant(tmp: Path, k: float, c: float) -> Path:
-    """The same scene with the HDM actuator replaced by an affine spring-damper of its static rate."""
-    part = PART.read_text()
-    part = re.sub(r'<general name="m1_hdm" class="hdm" ([^/]*) actdim="8"/>',
-                  rf'<general name="m1_hdm" class="rubber_mount" \1 biasprm="0 {-k:.6g} {-c:.6g}"/>', part)
-    (tmp / "powertrain_6dof_linear.xml").write_text(part)
-    scene = SCENE.read_text().replace("../mjcf/powertrain_6dof.xml", str(tmp / "powertrain_6dof_linear.xml"))
-    scene = scene.replace("../mjcf/mounts.xml", str(ROOT / "mjcf" / "mounts.xml"))
-    scene = re.sub(r'\s*<text name="hdm:[^>]*/>', "", scene)
-    p = tmp / "powertrain_idle_linear.xml"
-    p.write_text(scene)
-    return p
 
 
 def per_step(m, d, steps: int, repeat: int = 3) -> float:
@@ -52,27 +37,15 @@ def per_step(m, d, steps: int, repeat: int = 3) -> float:
 
 
 def main():
-    import tempfile
-
     scene = load_scene(SCENE, excitation="idle", eval_path="fast")
-    b = scene.mounts[0]
-    k = b.model.linear_complex_stiffness([0.01], b.preload)[0].real
-    with tempfile.TemporaryDirectory() as tmp:
-        path = linear_variant(Path(tmp), k, 0.02 * k / (2 * np.pi * 10))
-        with act.suspended():
-            lin = mujoco.MjModel.from_xml_path(str(path))
-    # the same excitation actuators, marked the same way
-    for name in ("shaker", "crank_torque"):
-        i = mujoco.mj_name2id(scene.model, mujoco.mjtObj.mjOBJ_ACTUATOR, name)
-        j = mujoco.mj_name2id(lin, mujoco.mjtObj.mjOBJ_ACTUATOR, name)
-        lin.actuator_dynprm[j] = scene.model.actuator_dynprm[i]
-    dlin = mujoco.MjData(lin)
-    dlin.qpos[:] = scene.equilibrium_qpos
-    mujoco.mj_forward(lin, dlin)
+    # the same scene with its HDM replaced by a linear spring-damper of equal static rate
+    rubber = rubber_equivalent(scene)
+    lin, dlin = rubber.model, rubber.data
     dt = scene.model.opt.timestep
     assert lin.opt.timestep == dt and lin.opt.integrator == scene.model.opt.integrator
 
     act.install("fast")
+    rubber.reset()
     scene.reset()
     per_step(scene.model, scene.data, 500, 1)  # warm up
     t_lin = per_step(lin, dlin, 20000)

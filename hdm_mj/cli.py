@@ -203,10 +203,71 @@ def _cmd_simulate(args) -> int:
         print(f"  HDM {b.actuator} ({b.model.name}): static load {b.preload:.1f} N; force {r['force'].min():.1f} to "
               f"{r['force'].max():.1f} N; deflection {r['deflection'].min() * 1e3:.3f} to {r['deflection'].max() * 1e3:.3f} mm; "
               f"|track flow| <= {np.abs(r['track_flow']).max() * 1e6:.2f} cm^3/s")
+    from .pms.response import _summary, transmitted_forces
+
+    forces = transmitted_forces(scene, res)
+    half = res.time >= res.time[-1] / 2
+    print("  force transmitted to the base over the second half (mean removed):")
+    for site, F in forces.items():
+        sm = _summary(res.time[half], F[half])
+        k = int(np.argmax(sm.spectrum[1:])) + 1
+        print(f"    {site:<12} RMS {sm.rms_total:8.2f} N  peak {sm.peak_total:8.2f} N  "
+              f"(x {sm.rms[0]:.1f}, y {sm.rms[1]:.1f}, z {sm.rms[2]:.1f} N RMS)  strongest line {sm.freq_hz[k]:.1f} Hz")
     if args.out:
         print(f"  wrote {write_mounts_csv(Path(args.out) / 'mounts.csv', res)}")
         if not args.no_rerun:
             print(f"  wrote {record_scene(scene, res, Path(args.out) / 'run.rrd', args.scene)}   (open: rerun {Path(args.out) / 'run.rrd'})")
+    return 0
+
+
+def format_modes(r) -> str:
+    """The modal table: frequency, damping and kinetic-energy share per DOF, both methods."""
+    labels = r.dof_labels
+    head = f"{'mode':>4} {'f (Hz)':>8} {'zeta':>6} " + " ".join(f"{lab:>6}" for lab in labels) + f" {'dominant':>9} {'decoup.':>8}"
+    lines = [f"(a) mounts as dynamic stiffness at each mode's frequency, amplitude {r.amplitude_m * 1e3:g} mm", head]
+    for k, md in enumerate(r.dynamic_stiffness, 1):
+        rates = ", ".join(f"{n} {v / 1e3:.0f} N/mm" for n, v in r.hdm_rates.get(k - 1, {}).items())
+        lines.append(f"{k:>4} {md.freq_hz:8.2f} {'-':>6} " + " ".join(f"{e:6.1f}" for e in md.energy)
+                     + f" {md.dominant:>9} {md.decoupling:7.1f}%   HDM {rates}")
+    lines += ["", "(b) full linearisation with the HDM fluid states (complex modes; body = share in the body "
+                  "coordinates, the rest is fluid)", head + f" {'body':>6}"]
+    for k, md in enumerate(r.linearised, 1):
+        lines.append(f"{k:>4} {md.freq_hz:8.2f} {md.damping_ratio:6.3f} " + " ".join(f"{e:6.1f}" for e in md.energy)
+                     + f" {md.dominant:>9} {md.decoupling:7.1f}% {md.body_share:5.1f}%")
+    if r.tra is not None:
+        lines += ["", f"torque roll axis (crank axis x): {np.round(r.tra, 4).tolist()}, "
+                      f"{r.tra_roll_angle_deg:.1f} deg from the roll-dominated mode's axis"]
+    lines.append("energy shares in % of the mode's kinetic energy (full mass matrix); inertia in tensor convention")
+    return "\n".join(lines)
+
+
+def _cmd_modes(args) -> int:
+    from .mj import load_scene
+    from .pms import modal_analysis
+    from .record import write_csv
+
+    scene = load_scene(args.scene)
+    r = modal_analysis(scene, amplitude_m=args.amp * 1e-3)
+    print(f"{args.scene}: modes about the static equilibrium")
+    print(format_modes(r))
+    if args.out:
+        out = Path(args.out)
+        rows = {"method": [], "mode": [], "freq_Hz": [], "damping_ratio": [], "decoupling_pct": []}
+        for lab in r.dof_labels:
+            rows[f"{lab}_pct"] = []
+        for code, modes in ((0, r.dynamic_stiffness), (1, r.linearised)):
+            for k, md in enumerate(modes, 1):
+                rows["method"].append(code)
+                rows["mode"].append(k)
+                rows["freq_Hz"].append(md.freq_hz)
+                rows["damping_ratio"].append(md.damping_ratio)
+                rows["decoupling_pct"].append(md.decoupling)
+                for lab, e in zip(r.dof_labels, md.energy):
+                    rows[f"{lab}_pct"].append(e)
+        print(f"  wrote {write_csv(out / 'modes.csv', rows)}   (method 0: dynamic stiffness, 1: full linearisation)")
+        from .record.figures import plot_modes
+
+        print(f"  wrote {plot_modes(out / 'modes.png', r)}")
     return 0
 
 
@@ -281,6 +342,12 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("--record-every", type=int, default=1, help="record every N steps (default 1)")
     m.add_argument("--no-rerun", action="store_true", help="do not write DIR/run.rrd")
     m.set_defaults(func=_cmd_simulate)
+
+    mo = sub.add_parser("modes", help="modes, energy distribution, decoupling and TRA of a scene")
+    mo.add_argument("scene")
+    mo.add_argument("--amp", type=float, default=0.1, help="HDM amplitude for method (a), mm (default 0.1)")
+    mo.add_argument("--out", help="folder for modes.csv and modes.png")
+    mo.set_defaults(func=_cmd_modes)
 
     d = sub.add_parser("demo", help="the main job on the bundled default mount")
     d.add_argument("--out", default="hdm-mj-out", help="output folder (default: hdm-mj-out)")

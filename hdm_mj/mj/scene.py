@@ -98,13 +98,13 @@ FORCE_KEYS = {"amp": 0.0, "f": 0.0, "t0": 0.0, "offset": 0.0}
 class Scene:
     """A loaded scene: the compiled MuJoCo model, its mounts, and their evaluation path."""
 
-    def __init__(self, path, *, eval_path: str = "fast", excitation: str | None = None):
+    def __init__(self, path, *, eval_path: str = "fast", excitation: str | None = None, spec=None):
         self.path = Path(path)
-        if not self.path.exists():
+        if spec is None and not self.path.exists():
             raise SceneError(f"scene '{path}': no such file")
         with act.suspended():
             try:
-                self.model = mujoco.MjModel.from_xml_path(str(self.path))
+                self.model = spec.compile() if spec is not None else mujoco.MjModel.from_xml_path(str(self.path))
             except ValueError as exc:
                 raise SceneError(f"{self.path}: MuJoCo could not compile it: {exc}") from None
         self.data = mujoco.MjData(self.model)
@@ -152,8 +152,12 @@ class Scene:
                 self._check_user_bias(i, name, "force")
             elif kind == "excitation":
                 self.excitations[name] = data
-        if not self.mounts:
-            raise SceneError(f"{self.path}: no HDM declared (add <custom><text name=\"hdm:ACTUATOR\" data=\"wang2005\"/></custom>)")
+        declared = {b.actuator_id for b in self.mounts}
+        for i in range(m.nu):
+            if int(m.actuator_dyntype[i]) == int(mujoco.mjtDyn.mjDYN_USER) and i not in declared:
+                name = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_ACTUATOR, i)
+                raise SceneError(f"{self.path}: actuator '{name}' has user dynamics (class 'hdm') but no parameter set: "
+                                 f"add <custom><text name=\"hdm:{name}\" data=\"wang2005\"/></custom>")
 
     def _checked(self, kv, allowed, entry):
         extra = set(kv) - set(allowed)
@@ -311,7 +315,7 @@ class Scene:
                     raise SceneError(f"{self.path}: HDM '{b.actuator}' is in tension at equilibrium ({f:.1f} N): "
                                      f"check its orientation (compression must be positive length)")
                 new.append(f)
-            changed = max(abs(f - b.preload) for f, b in zip(new, self.mounts))
+            changed = max((abs(f - b.preload) for f, b in zip(new, self.mounts)), default=0.0)
             for f, b in zip(new, self.mounts):
                 try:
                     b.model.params.check_preload(f)

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["plot_sweep", "plot_static", "plot_loops", "plot_histories"]
+__all__ = ["plot_sweep", "plot_static", "plot_loops", "plot_histories", "plot_modes"]
 
 
 def _plt():
@@ -114,5 +114,26 @@ def plot_histories(path, tests) -> Path:
         for x in row:
             x.grid(True, alpha=0.3)
             x.set_xlabel("t (ms)")
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def plot_modes(path, result) -> Path:
+    """Kinetic-energy distribution of each mode (stacked bars), both modal methods."""
+    plt = _plt()
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5), sharey=True)
+    for ax, modes, title in ((axes[0], result.dynamic_stiffness, "(a) dynamic stiffness"),
+                             (axes[1], result.linearised, "(b) full linearisation")):  # noqa: E501
+        bottom = np.zeros(len(modes))
+        for j, lab in enumerate(result.dof_labels):
+            vals = np.array([max(md.energy[j], 0.0) for md in modes])
+            ax.bar(range(len(modes)), vals, bottom=bottom, label=lab)
+            bottom += vals
+        ax.set_xticks(range(len(modes)), [f"{md.freq_hz:.1f} Hz" for md in modes], rotation=30)
+        ax.set_title(title)
+        ax.grid(True, axis="y", alpha=0.3)
+    axes[0].set_ylabel("kinetic energy share (%)")
+    axes[1].legend(fontsize=8, loc="upper right")
+    fig.suptitle(f"{result.scene}: mode energy distribution")
     fig.tight_layout()
     return _save(fig, path)

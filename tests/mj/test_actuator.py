@@ -110,7 +110,7 @@ def test_a_minimal_scene_loads(tmp_path):
         (dict(actdim=8), "declares actdim=8 but mount 'lumped_notes' has 3 states"),
         (dict(site="nowhere"), "MuJoCo could not compile it"),
         (dict(texts='<text name="hdm:missing" data="wang2005"/>'), "names actuator 'missing'"),
-        (dict(texts=""), "no HDM declared"),
+        (dict(texts=""), "actuator 'mount' has user dynamics \\(class 'hdm'\\) but no parameter set"),
         (dict(option='integrator="Euler" timestep="1e-3"'), "set actearly=\"true\""),
         (dict(option='integrator="implicitfast" timestep="1e-3"'), "use RK4"),
         (dict(option='integrator="RK4" timestep="1e-3"', extra='actearly="true"'), "remove actearly"),
