@@ -73,43 +73,40 @@ def _py_inputs(model: MountModel, L: float, V: float, prm) -> list[float]:
     return u
 
 
-def _py_act_dyn(m, d, i):
+def _py_hdm(m, d, i):
+    """Evaluate actuator i's mount model: (adr, dx, y), or None if it is not a (consistent) HDM."""
     prm = m.actuator_dynprm[i]
     mark = prm[0]
     if not (MARK_HDM <= mark < MARK_HDM + 100):
-        return 0.0
+        return None
     model = _models[int(mark - MARK_HDM + 0.5)]
     adr, num = int(m.actuator_actadr[i]), int(m.actuator_actnum[i])
     if num != model.compiled.n_states:
-        return 0.0
+        return None
     x = d.act[adr:adr + num].tolist()
     u = _py_inputs(model, float(d.actuator_length[i]), float(d.actuator_velocity[i]), prm)
     dx = [0.0] * num
     y = [0.0] * len(model.compiled.outputs)
     model.compiled.kernel(float(d.time), x, u, dx, y)
-    d.act_dot[adr:adr + num] = dx
+    return adr, dx, y
+
+
+def _py_act_dyn(m, d, i):
+    r = _py_hdm(m, d, i)
+    if r is not None:
+        adr, dx, _ = r
+        d.act_dot[adr:adr + len(dx)] = dx
     return 0.0
 
 
 def _py_act_bias(m, d, i):
-    prm = m.actuator_dynprm[i]
-    mark = prm[0]
-    if MARK_HDM <= mark < MARK_HDM + 100:
-        model = _models[int(mark - MARK_HDM + 0.5)]
-        adr, num = int(m.actuator_actadr[i]), int(m.actuator_actnum[i])
-        if num != model.compiled.n_states:
-            return 0.0
-        x = d.act[adr:adr + num].tolist()
-        u = _py_inputs(model, float(d.actuator_length[i]), float(d.actuator_velocity[i]), prm)
-        dx = [0.0] * num
-        y = [0.0] * len(model.compiled.outputs)
-        model.compiled.kernel(float(d.time), x, u, dx, y)
-        return -y[0]
+    mark = m.actuator_dynprm[i, 0]
     if mark == MARK_DRIVE:
-        return _drive(float(d.time), float(d.actuator_length[i]), float(d.actuator_velocity[i]), prm)
+        return _drive(float(d.time), float(d.actuator_length[i]), float(d.actuator_velocity[i]), m.actuator_dynprm[i])
     if mark == MARK_FORCE:
-        return _force(float(d.time), prm)
-    return 0.0
+        return _force(float(d.time), m.actuator_dynprm[i])
+    r = _py_hdm(m, d, i)
+    return -r[2][0] if r is not None else 0.0
 
 
 def _drive(t, z, zd, prm):

@@ -391,10 +391,8 @@ class Scene:
 
     # -- simulation -----------------------------------------------------------------------
     def activate(self) -> None:
-        """Make sure the process-global callbacks are this scene's evaluation path."""
-        if act.installed_path() != self.eval_path or act._fast is None and self.eval_path == "fast" or (
-                self.eval_path == "fast" and act._fast[2] != len(act._models)):
-            act.install(self.eval_path)
+        """Make the process-global callbacks this scene's evaluation path (cheap when they already are)."""
+        act.install(self.eval_path)
 
     def geometry(self) -> list[dict]:
         """Every visible geom as plain data (body, name, type, size, pos, quat wxyz, rgba), for drawing."""
@@ -439,7 +437,8 @@ class Scene:
         A = np.empty((nrec, m.na))
         Q = np.empty((nrec, m.nq))
         T = np.empty(nrec)
-        limits = [(b, 10 * max(abs(b.model.params.static_curve.x[-1]) if hasattr(b.model.params, "static_curve") else 0.05, 0.01))
+        # a deflection ten times beyond the mount's tables (or 0.1 m for a lumped mount) is a runaway
+        limits = [(b, 10 * float(b.model.params.static_curve.x[-1]) if hasattr(b.model.params, "static_curve") else 0.1)
                   for b in self.mounts]
         mujoco.mj_forward(m, d)  # derived quantities of the current state (after mj_setState, say)
         sites = self._mount_sites()

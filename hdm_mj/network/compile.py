@@ -165,27 +165,23 @@ class CompiledNetwork:
             out[i] = r
         return np.moveaxis(out, 0, -1)
 
-    def derivatives(self, t, x, u=None) -> np.ndarray:
-        """State derivatives for one state ``(n,)`` or a batch ``(..., n)`` (inputs ``(nu,)`` or ``(..., nu)``)."""
+    def _evaluate(self, fn, t, x, u):
         if type(x) is np.ndarray and x.ndim == 1 and len(x) == self._nx:
             ua = self._no_input if u is None and not self._nu else u
             if type(ua) is np.ndarray and ua.ndim == 1 and len(ua) == self._nu:
-                return np.array(self.rhs(t, x.tolist(), ua.tolist()))  # the hot single-state path
+                return np.array(fn(t, x.tolist(), ua.tolist()))  # the hot single-state path
         x, u = self._prep(x, u)
         if x.ndim == 1 and u.ndim == 1:
-            return np.array(self.rhs(t, x.tolist(), u.tolist()))
-        return self._batch(self.rhs, t, x, u)
+            return np.array(fn(t, x.tolist(), u.tolist()))
+        return self._batch(fn, t, x, u)
+
+    def derivatives(self, t, x, u=None) -> np.ndarray:
+        """State derivatives for one state ``(n,)`` or a batch ``(..., n)`` (inputs ``(nu,)`` or ``(..., nu)``)."""
+        return self._evaluate(self.rhs, t, x, u)
 
     def evaluate_outputs(self, t, x, u=None) -> np.ndarray:
         """Outputs for one state or a batch (see :meth:`derivatives`)."""
-        if type(x) is np.ndarray and x.ndim == 1 and len(x) == self._nx:
-            ua = self._no_input if u is None and not self._nu else u
-            if type(ua) is np.ndarray and ua.ndim == 1 and len(ua) == self._nu:
-                return np.array(self.out(t, x.tolist(), ua.tolist()))  # the hot single-state path
-        x, u = self._prep(x, u)
-        if x.ndim == 1 and u.ndim == 1:
-            return np.array(self.out(t, x.tolist(), u.tolist()))
-        return self._batch(self.out, t, x, u)
+        return self._evaluate(self.out, t, x, u)
 
     def evaluate_many(self, t, x, u) -> tuple[np.ndarray, np.ndarray]:
         """Derivatives and outputs for N cases ``(N, n)`` / ``(N, nu)`` through the numba kernel.
