@@ -109,24 +109,31 @@ def test_the_real_viewer_draws_the_time_series(run, tmp_path):
         port = s.getsockname()[1]
     viewer = ViewerClient.spawn(headless=True, port=port, hide_welcome_screen=True, executable_path=RERUN)
     shot = tmp_path / "viewer.png"
+
+    def measure():
+        img = np.asarray(Image.open(shot).convert("RGB")).astype(float)
+        h, w, _ = img.shape
+        # time-series panels: right three fifths, above the timeline; plotted lines are saturated
+        panels = img[int(0.05 * h):int(0.75 * h), int(0.42 * w):]
+        sat = panels.max(axis=2) - panels.min(axis=2)
+        view3d = img[int(0.05 * h):int(0.75 * h), :int(0.38 * w)]
+        return img.std(), (sat > 80).mean(), view3d.std()
+
     try:
         viewer.open(str(out / "run.rrd"))
-        time.sleep(2)
         viewer.set_time("sim_time", duration=0.25, play_state="paused")
-        time.sleep(2)
-        viewer.save_screenshot(str(shot))
+        # the software renderer is slow on a loaded machine: give the views a few chances to draw
+        for _ in range(5):
+            time.sleep(2)
+            viewer.save_screenshot(str(shot))
+            overall, lines, view3d = measure()
+            if lines > 0.005:
+                break
     finally:
         viewer.quit()
-    img = np.asarray(Image.open(shot).convert("RGB")).astype(float)
-    h, w, _ = img.shape
-    assert img.std() > 10  # not blank
-    # time-series panels: right three fifths, above the timeline; plotted lines are saturated colours
-    panels = img[int(0.05 * h):int(0.75 * h), int(0.42 * w):]
-    sat = panels.max(axis=2) - panels.min(axis=2)
-    assert (sat > 80).mean() > 0.005, "no plotted lines in the time-series panels"
-    # the 3D view drew the bodies
-    view3d = img[int(0.05 * h):int(0.75 * h), :int(0.38 * w)]
-    assert view3d.std() > 5
+    assert overall > 10  # not blank
+    assert lines > 0.005, "no plotted lines in the time-series panels"
+    assert view3d > 5  # the 3D view drew the bodies
     keep = os.environ.get("HDM_MJ_ARTIFACTS")
     if keep:
         shutil.copy(shot, keep)
