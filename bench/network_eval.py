@@ -46,7 +46,7 @@ def build():
 
 def hand(t, x, u):
     """The same equations written by hand (state order k_r.q, C1.q, I_t.p, C2.q)."""
-    xr, v1, p, v2 = x[0], x[1], x[2], x[3]
+    v1, p, v2 = x[1], x[2], x[3]  # x[0], the rubber deflection, does not enter the derivatives
     v = u[0]
     q = p / IT
     p1 = v1 / C1

@@ -15,7 +15,7 @@ length is the mount's compression.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import mujoco
@@ -309,7 +309,6 @@ class Scene:
             residual(qf)
             new = []
             for b in self.mounts:
-                L = float(d.actuator_length[b.actuator_id])
                 f = -float(d.actuator_force[b.actuator_id])
                 if f < 0:
                     raise SceneError(f"{self.path}: HDM '{b.actuator}' is in tension at equilibrium ({f:.1f} N): "

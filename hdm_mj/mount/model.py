@@ -32,7 +32,7 @@ from ..network import (
 )
 from ..units import ParameterError
 from .chamber import make_lower_chamber_law, make_upper_chamber_law
-from .params import IdentifiedMount, LumpedMount, MountParams
+from .params import LumpedMount, MountParams
 from .track import make_track_loss
 
 __all__ = ["MountModel", "Equilibrium", "build_mount_network", "OUTPUTS"]

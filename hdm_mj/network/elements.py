@@ -19,7 +19,7 @@ math operations on floats are).
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 from .domains import Domain
 from .errors import TopologyError

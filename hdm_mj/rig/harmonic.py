@@ -16,7 +16,7 @@ import numpy as np
 
 from ..mount import MountModel, ParameterError
 from ..mount.params import IdentifiedMount
-from .engine import Engine, StepPlan, plan_steps, settle_time_constant
+from .engine import Engine, plan_steps, settle_time_constant
 
 __all__ = ["SweepResult", "DynamicTestResult", "sweep", "dynamic_test", "engine_for", "check_stroke"]
 

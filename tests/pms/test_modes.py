@@ -8,7 +8,7 @@ import pytest
 
 from hdm_mj.mj import load_scene
 from hdm_mj.pms import energy_distribution, forced_response, modal_analysis, rubber_equivalent, torque_roll_axis
-from tests.mj.conftest import DATA, SCENES
+from tests.mj.conftest import DATA
 
 M, I = 100.0, np.array([4.0, 6.0, 8.0])
 A, B = 0.3, 0.2
