@@ -45,14 +45,15 @@ def _start(scene: Scene, b, drive: str, deflection: float, preload: float, dt: f
     b.preload = preload
     i = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, drive)
     j = int(m.actuator_trnid[i, 0])
-    gear = float(m.actuator_gear[b.actuator_id, 0])
-    z0 = -deflection / -gear if gear else 0.0
+    gear = float(m.actuator_gear[b.actuator_id, 0])  # deflection = gear * ram position
+    qadr = int(m.jnt_qposadr[j])
     mujoco.mj_resetData(m, d)
-    d.qpos[int(m.jnt_qposadr[j])] = z0 if gear < 0 else -z0
+    d.qpos[qadr] = deflection / gear
     rest = b.model.rest(deflection, preload)
     d.act[b.act_adr:b.act_adr + b.n_states] = b.model.initial_state(rest)
-    scene._drive_z0[drive] = float(d.qpos[int(m.jnt_qposadr[j])])
-    scene._drive_static[drive] = -b.model.static_force(rest) * (-gear)
+    scene._drive_z0[drive] = float(d.qpos[qadr])
+    # the mount pushes the ram with gear * (-F); the drive holds it statically with gear * F
+    scene._drive_static[drive] = gear * b.model.static_force(rest)
     scene._write_params()
     mujoco.mj_forward(m, d)
 

@@ -303,9 +303,9 @@ def compile_network(network: Network, *, outputs: Sequence[str] = (), input_unit
         units[ev(b)] = b.domain.effort
         units[fv(b)] = b.domain.flow
 
-    def add(target, code_terms, owner, deps):
-        """code_terms: python source over {var} placeholders."""
-        eqs.append(Equation(target, code_terms, "", tuple(deps), owner))
+    def add(target, code, owner, deps):
+        """One assignment; ``code`` is Python source with ``{variable}`` placeholders."""
+        eqs.append(Equation(target, code, "", tuple(deps), owner))
 
     def lawcall(node, kind, first: str, *, attr="law"):
         key = f"_{kind}_{_ident(node.name)}"
@@ -313,7 +313,7 @@ def compile_network(network: Network, *, outputs: Sequence[str] = (), input_unit
         args = ", ".join("{" + a + "}" for a in node.args)
         return (f"{key}({first}{', ' + args if args else ''})", list(node.args))
 
-    def value_expr(node, attr_input):
+    def value_expr(node):
         if node.input is not None:
             inputs.setdefault(node.input, "")
             return "{" + node.input + "}", [node.input]
@@ -343,7 +343,7 @@ def compile_network(network: Network, *, outputs: Sequence[str] = (), input_unit
         k = n.kind
         if k in ("Se", "Sf"):
             b = bs[0]
-            code, deps = value_expr(n, "input")
+            code, deps = value_expr(n)
             add(ev(b) if k == "Se" else fv(b), code, n.name, deps)
         elif k == "C":
             b = bs[0]
