@@ -205,14 +205,26 @@ def _cmd_simulate(args) -> int:
               f"|track flow| <= {np.abs(r['track_flow']).max() * 1e6:.2f} cm^3/s")
     from .pms.response import _summary, transmitted_forces
 
-    forces = transmitted_forces(scene, res)
-    half = res.time >= res.time[-1] / 2
+    def force_table(scn, r):
+        half = r.time >= r.time[-1] / 2
+        return {site: _summary(r.time[half], F[half]) for site, F in transmitted_forces(scn, r).items()}
+
+    table = force_table(scene, res)
     print("  force transmitted to the base over the second half (mean removed):")
-    for site, F in forces.items():
-        sm = _summary(res.time[half], F[half])
+    for site, sm in table.items():
         k = int(np.argmax(sm.spectrum[1:])) + 1
         print(f"    {site:<12} RMS {sm.rms_total:8.2f} N  peak {sm.peak_total:8.2f} N  "
               f"(x {sm.rms[0]:.1f}, y {sm.rms[1]:.1f}, z {sm.rms[2]:.1f} N RMS)  strongest line {sm.freq_hz[k]:.1f} Hz")
+    if args.compare_rubber and scene.mounts:
+        from .pms import rubber_equivalent
+
+        rubber = rubber_equivalent(scene)
+        other = force_table(rubber, rubber.simulate(args.duration, record_every=args.record_every))
+        print("  the same system on rubber mounts of equal static rate (HDM / rubber, RMS):")
+        for site, sm in table.items():
+            r = other[site]
+            print(f"    {site:<12} {sm.rms_total:8.2f} / {r.rms_total:8.2f} N   ratio {sm.rms_total / r.rms_total:6.3f}")
+        scene.activate()
     if args.out:
         print(f"  wrote {write_mounts_csv(Path(args.out) / 'mounts.csv', res)}")
         if not args.no_rerun:
@@ -341,6 +353,8 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("--path", choices=("fast", "python"), default="fast", help="mount evaluation path (default fast)")
     m.add_argument("--record-every", type=int, default=1, help="record every N steps (default 1)")
     m.add_argument("--no-rerun", action="store_true", help="do not write DIR/run.rrd")
+    m.add_argument("--compare-rubber", action="store_true",
+                   help="also run the scene with every HDM replaced by rubber of equal static rate")
     m.set_defaults(func=_cmd_simulate)
 
     mo = sub.add_parser("modes", help="modes, energy distribution, decoupling and TRA of a scene")

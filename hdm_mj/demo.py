@@ -35,6 +35,10 @@ def run_demo(out: Path, *, mount: str = DEFAULT_MOUNT, scene_path: Path = DEFAUL
     p = model.params
     log(f"hdm-mj demo: mount '{model.name}' ({p.description})")
     log(f"  network: {model.compiled.n_states} states {model.compiled.state_names}")
+    if getattr(p, "maxwell", None) is not None:
+        fit = p.maxwell
+        log(f"  rubber viscoelastic fit: {len(fit.stiffness)} Maxwell branches, max |K| error "
+            f"{fit.max_rel_error_abs * 100:.1f} %, max loss-angle error {fit.max_error_loss_deg:.2f} deg")
 
     stages.set_description("demo: static test")
     st = static_test(model)

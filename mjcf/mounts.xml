@@ -5,7 +5,8 @@
              <text name="hdm:ACTUATOR" data="wang2005"/>.
      drive:  prescribed motion of a heavy body on a slide joint (rig ram, shaker table).
      force:  a harmonic or step force or torque (engine excitation).
-     rubber_mount: a linear spring-damper along one local axis; set biasprm="0 -k -c" (N/m, N s/m). -->
+     rubber_mount: a linear spring-damper along one local axis: name the three MOUNT_x/_y/_z and declare
+             <text name="rubber:MOUNT" data="FILE.toml"/> (kind = "rubber"), or set biasprm="0 -k -c". -->
 <mujoco>
   <default>
     <default class="hdm">

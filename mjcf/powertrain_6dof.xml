@@ -5,7 +5,7 @@
      (424, -92, -175), (-182, -454, -68) mm from the CG with local rates [91, 200, 512.95],
      [147, 61, 140], [80, 156, 150] kN/m, local axes along the vehicle axes (x forward = crank axis).
      Mount m1 is the hydromount: its axial (z) rate is the wang2005 HDM (155 N/mm static, not the
-     example's 512.95 kN/m), its lateral rates are rubber. Rubber damping: loss angle 5 deg at 15 Hz.
+     example's 512.95 kN/m), its lateral rates are rubber. Rubber rates and damping come from the scene's rubber: declarations (scenes/mounts/*.toml).
      The powertrain sits on slide joints x, y, z and hinges roll (x), pitch (y), yaw (z) at its CG;
      the mount bases are on a heavy subframe that a drive can shake vertically (road shake). -->
 <mujoco>
@@ -32,15 +32,15 @@
     </body>
   </worldbody>
   <actuator>
-    <general name="m1_x" class="rubber_mount" site="m1_top" refsite="m1_base" gear="1 0 0 0 0 0" biasprm="0 -91000 -84.4738"/>
-    <general name="m1_y" class="rubber_mount" site="m1_top" refsite="m1_base" gear="0 1 0 0 0 0" biasprm="0 -200000 -185.657"/>
+    <general name="m1_x" class="rubber_mount" site="m1_top" refsite="m1_base" gear="1 0 0 0 0 0"/>
+    <general name="m1_y" class="rubber_mount" site="m1_top" refsite="m1_base" gear="0 1 0 0 0 0"/>
     <general name="m1_hdm" class="hdm" site="m1_top" refsite="m1_base" gear="0 0 -1 0 0 0" actdim="8"/>
-    <general name="m2_x" class="rubber_mount" site="m2_top" refsite="m2_base" gear="1 0 0 0 0 0" biasprm="0 -147000 -136.458"/>
-    <general name="m2_y" class="rubber_mount" site="m2_top" refsite="m2_base" gear="0 1 0 0 0 0" biasprm="0 -61000 -56.6253"/>
-    <general name="m2_z" class="rubber_mount" site="m2_top" refsite="m2_base" gear="0 0 1 0 0 0" biasprm="0 -140000 -129.96"/>
-    <general name="m3_x" class="rubber_mount" site="m3_top" refsite="m3_base" gear="1 0 0 0 0 0" biasprm="0 -80000 -74.2627"/>
-    <general name="m3_y" class="rubber_mount" site="m3_top" refsite="m3_base" gear="0 1 0 0 0 0" biasprm="0 -156000 -144.812"/>
-    <general name="m3_z" class="rubber_mount" site="m3_top" refsite="m3_base" gear="0 0 1 0 0 0" biasprm="0 -150000 -139.243"/>
+    <general name="m2_x" class="rubber_mount" site="m2_top" refsite="m2_base" gear="1 0 0 0 0 0"/>
+    <general name="m2_y" class="rubber_mount" site="m2_top" refsite="m2_base" gear="0 1 0 0 0 0"/>
+    <general name="m2_z" class="rubber_mount" site="m2_top" refsite="m2_base" gear="0 0 1 0 0 0"/>
+    <general name="m3_x" class="rubber_mount" site="m3_top" refsite="m3_base" gear="1 0 0 0 0 0"/>
+    <general name="m3_y" class="rubber_mount" site="m3_top" refsite="m3_base" gear="0 1 0 0 0 0"/>
+    <general name="m3_z" class="rubber_mount" site="m3_top" refsite="m3_base" gear="0 0 1 0 0 0"/>
     <general name="shaker" class="drive" joint="subframe_z"/>
     <general name="crank_torque" class="force" joint="roll"/>
   </actuator>

@@ -8,6 +8,9 @@
   <include file="../mjcf/powertrain_6dof.xml"/>
   <custom>
     <text name="hdm:m1_hdm" data="wang2005"/>
+    <text name="rubber:m1" data="mounts/example_m1.toml"/>
+    <text name="rubber:m2" data="mounts/example_m2.toml"/>
+    <text name="rubber:m3" data="mounts/example_m3.toml"/>
     <text name="drive:shaker" data="X=0 f=12 sign=1 servo_hz=100"/>
     <text name="force:crank_torque" data="amp=0 f=30"/>
     <text name="excitation:idle" data="crank_torque.amp=156 crank_torque.f=30"/>

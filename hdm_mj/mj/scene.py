@@ -110,6 +110,7 @@ class Scene:
         self.data = mujoco.MjData(self.model)
         self.eval_path = eval_path
         self.mounts: list[MountBinding] = []
+        self.rubber_mounts: dict = {}  # declared rubber mounts: name -> RubberMount
         self.drives: dict[str, dict[str, float]] = {}
         self.forces: dict[str, dict[str, float]] = {}
         self.excitations: dict[str, str] = {}
@@ -152,12 +153,44 @@ class Scene:
                 self._check_user_bias(i, name, "force")
             elif kind == "excitation":
                 self.excitations[name] = data
+            elif kind == "rubber":
+                self._bind_rubber(name, data, entry)
+        for i in range(m.nu):
+            if int(m.actuator_biastype[i]) == int(mujoco.mjtBias.mjBIAS_AFFINE) and m.actuator_biasprm[i, 1] == 0 \
+                    and m.actuator_biasprm[i, 2] == 0:
+                name = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_ACTUATOR, i)
+                raise SceneError(f"{self.path}: rubber actuator '{name}' has no rate: give biasprm=\"0 -k -c\" or declare "
+                                 f"its mount with <text name=\"rubber:MOUNT\" data=\"FILE.toml\"/> (actuators MOUNT_x/_y/_z)")
         declared = {b.actuator_id for b in self.mounts}
         for i in range(m.nu):
             if int(m.actuator_dyntype[i]) == int(mujoco.mjtDyn.mjDYN_USER) and i not in declared:
                 name = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_ACTUATOR, i)
                 raise SceneError(f"{self.path}: actuator '{name}' has user dynamics (class 'hdm') but no parameter set: "
                                  f"add <custom><text name=\"hdm:{name}\" data=\"wang2005\"/></custom>")
+
+    def _bind_rubber(self, name: str, spec: str, entry: str) -> None:
+        """Rates and damping of actuators NAME_x, NAME_y, NAME_z from a ``kind = "rubber"`` file."""
+        from ..mount.params import RubberMount, load_mount
+
+        m = self.model
+        try:
+            params = load_mount(self.path.parent / spec if spec.endswith(".toml") else spec)
+        except ParameterError as exc:
+            raise SceneError(f"{self.path}: '{entry}': {exc}") from None
+        if not isinstance(params, RubberMount):
+            raise SceneError(f"{self.path}: '{entry}': '{spec}' is not a rubber mount (kind = \"rubber\")")
+        for axis in "xyz":
+            i = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, f"{name}_{axis}")
+            if axis in params.rates:
+                if i < 0:
+                    raise SceneError(f"{self.path}: '{entry}' gives a rate along {axis} but the scene has no actuator "
+                                     f"'{name}_{axis}' (class rubber_mount)")
+                if int(m.actuator_biastype[i]) != int(mujoco.mjtBias.mjBIAS_AFFINE):
+                    raise SceneError(f"{self.path}: actuator '{name}_{axis}' must be a rubber_mount (biastype affine)")
+                m.actuator_biasprm[i, :3] = [0.0, -params.rates[axis], -params.damping(axis)]
+            elif i >= 0:
+                raise SceneError(f"{self.path}: actuator '{name}_{axis}' exists but '{spec}' gives no rate along {axis}")
+        self.rubber_mounts[name] = params
 
     def _checked(self, kv, allowed, entry):
         extra = set(kv) - set(allowed)

@@ -1,11 +1,11 @@
 """HDM physics: laws, parameter files and the Fig. 3(c) network builder (knows nothing of MuJoCo)."""
 
 from .model import OUTPUTS, Equilibrium, MountModel, build_mount_network
-from .params import IdentifiedMount, LumpedMount, MountParams, bundled_mounts, load_mount
+from .params import IdentifiedMount, LumpedMount, MountParams, RubberMount, bundled_mounts, load_mount
 from ..units import ParameterError
 
 __all__ = ["MountModel", "Equilibrium", "build_mount_network", "OUTPUTS", "IdentifiedMount", "LumpedMount",
-           "MountParams", "bundled_mounts", "load_mount", "ParameterError", "load_model"]
+           "MountParams", "RubberMount", "bundled_mounts", "load_mount", "ParameterError", "load_model"]
 
 
 def load_model(spec, *, fresh: bool = False) -> MountModel:
@@ -15,14 +15,20 @@ def load_model(spec, *, fresh: bool = False) -> MountModel:
     once per process; pass ``fresh=True`` for a private copy whose network you mean to edit.
     """
     if fresh:
-        return MountModel(load_mount(spec))
+        return MountModel(_hdm(load_mount(spec), spec))
     from pathlib import Path
 
     path = Path(str(spec))
     key = (str(path.resolve()), path.stat().st_mtime_ns) if path.exists() else (str(spec), 0)
     if key not in _CACHE:
-        _CACHE[key] = MountModel(load_mount(spec))
+        _CACHE[key] = MountModel(_hdm(load_mount(spec), spec))
     return _CACHE[key]
 
 
 _CACHE: dict = {}
+
+
+def _hdm(params, spec):
+    if params.kind == "rubber":
+        raise ParameterError(f"mount '{spec}' is a rubber mount (kind = \"rubber\"), not a hydraulic mount")
+    return params

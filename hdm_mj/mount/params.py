@@ -38,7 +38,8 @@ from .fluid import GLYCOL_WATER_50, Fluid
 from .rubber import MaxwellFit, fit_maxwell
 from .track import TrackGeometry
 
-__all__ = ["LumpedMount", "IdentifiedMount", "MountParams", "load_mount", "bundled_mounts", "ParameterError"]
+__all__ = ["LumpedMount", "IdentifiedMount", "RubberMount", "MountParams", "load_mount", "bundled_mounts",
+           "ParameterError"]
 
 
 @dataclass(frozen=True)
@@ -95,6 +96,26 @@ class IdentifiedMount:
 
 
 MountParams = LumpedMount | IdentifiedMount
+
+
+@dataclass(frozen=True)
+class RubberMount:
+    """A plain rubber mount: three rates along its local axes (N/m) and a loss angle (SI).
+
+    The local axes are the mount's base frame in the scene (the refsite's orientation); damping is
+    viscous, c = k tan(loss angle) / (2 pi f_ref), so the loss angle is exact at ``reference_hz``.
+    """
+
+    name: str
+    rates: dict  # axis -> N/m, for the axes given (x, y, z)
+    loss_angle_deg: float = 0.0
+    reference_hz: float = 15.0
+    description: str = ""
+    source: str = ""
+    kind = "rubber"
+
+    def damping(self, axis: str) -> float:
+        return self.rates[axis] * math.tan(math.radians(self.loss_angle_deg)) / (2 * math.pi * self.reference_hz)
 
 
 def bundled_mounts() -> list[str]:
@@ -200,12 +221,35 @@ def _name_and_description(data, where, default_name):
 def parse_mount(data: dict, *, where: str, default_name: str = "mount") -> MountParams:
     """Validate a parsed TOML document and return the SI parameter set."""
     name, desc = _name_and_description(data, where, default_name)
+    kind = data.get("kind")
+    if kind is not None and kind not in ("hdm", "rubber"):
+        raise ParameterError(f"{where}: top-level 'kind' = {kind!r}: expected 'hdm' (default) or 'rubber'")
+    if kind == "rubber":
+        return _parse_rubber(data, where, name, desc)
     rubber = data.get("rubber")
     if not isinstance(rubber, dict):
         raise ParameterError(f"{where}: missing section [rubber]")
     if "stiffness" in rubber:
         return _parse_lumped(data, where, name, desc)
     return _parse_identified(data, where, name, desc)
+
+
+def _parse_rubber(data, where, name, desc) -> RubberMount:
+    r = _Reader(data, where)
+    extra = set(data) - {"name", "description", "kind", "rates", "damping"}
+    if extra:
+        raise ParameterError(f"{where}: unknown top-level keys {sorted(extra)} for a rubber mount "
+                             f"(known: kind, name, description, [rates], [damping])")
+    rates_sec = r.section("rates")
+    bad = set(rates_sec) - {"x", "y", "z"}
+    if bad or not rates_sec:
+        raise ParameterError(f"{where}: [rates] takes x, y and/or z (local axes), got {sorted(rates_sec)}")
+    rates = {ax: r.qty("rates", ax, "N/m", positive=True) for ax in ("x", "y", "z") if ax in rates_sec}
+    loss = math.degrees(r.qty("damping", "loss_angle", "radian", default=0.0, nonneg=True, required=False))
+    if not 0 <= loss < 90:
+        raise ParameterError(f"{where}: field 'damping.loss_angle' = {loss:g} deg: expected 0 to 90 deg")
+    f_ref = r.qty("damping", "frequency", "Hz", default=15.0, positive=True, required=False)
+    return RubberMount(name, rates, loss, f_ref, desc, where)
 
 
 LUMPED_KEYS = {

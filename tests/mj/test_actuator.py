@@ -174,3 +174,61 @@ def test_simulate_cli_writes_mounts_csv(tmp_path, capsys):
     assert 0 < row["m1_hdm_force_N"] < 1400 and 0 < row["m1_hdm_deflection_mm"] < 10
     assert main(["simulate", os.path.join(SCENES, "powertrain_idle.xml"), "--duration", "0.01", "--excitation", "x"]) == 2
     assert "no excitation 'x'" in capsys.readouterr().err
+
+
+def test_rubber_declarations_set_the_rates_of_their_axis_actuators(idle_scene):
+    m = idle_scene.model
+    i = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, "m2_y")
+    assert m.actuator_biasprm[i, 1] == pytest.approx(-61e3)
+    assert set(idle_scene.rubber_mounts) == {"m1", "m2", "m3"}
+    assert mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, "m1_z") < 0  # m1's axial direction is the HDM
+
+
+def test_bad_rubber_declarations(tmp_path):
+    rubber = tmp_path / "r.toml"
+    rubber.write_text('kind = "rubber"\n[rates]\nx = "91 N/mm"\nz = "10 N/mm"\n')
+    xml = f"""<mujoco>
+  <include file="{os.path.join(ROOT, 'mjcf', 'mounts.xml')}"/>
+  <worldbody>
+    <body name="base"><site name="b"/><geom type="box" size=".1 .1 .01" pos="0 0 -.02"/></body>
+    <body name="pt"><joint name="z" type="slide" axis="0 0 1"/><geom type="box" size=".1 .1 .1" mass="10"/><site name="t"/></body>
+  </worldbody>
+  <actuator><general name="m_z" class="rubber_mount" site="t" refsite="b" gear="0 0 1 0 0 0"/></actuator>
+  <custom>TEXT</custom>
+</mujoco>"""
+    p = tmp_path / "s.xml"
+    p.write_text(xml.replace("TEXT", f'<text name="rubber:m" data="{rubber}"/>'))
+    with pytest.raises(SceneError, match="gives a rate along x but the scene has no actuator 'm_x'"):
+        load_scene(p)
+    p.write_text(xml.replace("TEXT", ""))
+    with pytest.raises(SceneError, match="rubber actuator 'm_z' has no rate"):
+        load_scene(p)
+    p.write_text(xml.replace("TEXT", '<text name="rubber:m" data="wang2005"/>'))
+    with pytest.raises(SceneError, match="is not a rubber mount"):
+        load_scene(p)
+
+
+def test_transition_fd_sees_the_fluid_states(lumped_scene_path):
+    """mjd_transitionFD refuses RK4; on an Euler + actearly copy its A holds the act states."""
+    s = load_scene(lumped_scene_path)
+    m = s.model
+    m.opt.integrator = mujoco.mjtIntegrator.mjINT_EULER
+    m.actuator_actearly[:] = 1
+    d = mujoco.MjData(m)
+    d.qpos[:], d.act[:] = s.equilibrium_qpos, s.equilibrium_act
+    mujoco.mj_forward(m, d)
+    n = 2 * m.nv + m.na
+    A = np.zeros((n, n))
+    mujoco.mjd_transitionFD(m, d, 1e-8, 1, A, None, None, None)
+    fluid = A[2 * m.nv:, 2 * m.nv:]
+    assert np.abs(fluid - np.eye(m.na)).max() > 1e-6  # the fluid states evolve, coupled to the motion
+    assert np.abs(A[2 * m.nv:, :2 * m.nv]).max() > 0
+
+
+def test_simulate_compares_with_rubber(capsys):
+    from hdm_mj.cli import main
+
+    assert main(["simulate", os.path.join(SCENES, "quarter_powertrain.xml"), "--duration", "0.2", "--excitation", "road",
+                 "--compare-rubber"]) == 0
+    out = capsys.readouterr().out
+    assert "rubber mounts of equal static rate" in out and "mount_top" in out and "ratio" in out

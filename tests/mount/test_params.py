@@ -116,3 +116,47 @@ def test_bad_identified_files_are_named(tmp_path, old, new, pattern):
 def test_preload_outside_table_2_is_refused(wang):
     with pytest.raises(ParameterError, match="outside the upper-chamber table"):
         wang.equilibrium(2000.0)
+
+
+RUBBER = """
+kind = "rubber"
+name = "r"
+[rates]
+x = "91 N/mm"
+z = "150 N/mm"
+[damping]
+loss_angle = "5 deg"
+frequency = "15 Hz"
+"""
+
+
+def test_rubber_kind_is_read_in_si(tmp_path):
+    import math
+
+    from hdm_mj.mount import RubberMount
+
+    r = load_mount(write(tmp_path, RUBBER))
+    assert isinstance(r, RubberMount) and r.kind == "rubber"
+    assert r.rates == {"x": pytest.approx(91e3), "z": pytest.approx(150e3)}
+    assert r.damping("x") == pytest.approx(91e3 * math.tan(math.radians(5)) / (2 * math.pi * 15))
+
+
+@pytest.mark.parametrize(
+    "old, new, pattern",
+    [
+        ('x = "91 N/mm"', 'w = "91 N/mm"', r"\[rates\] takes x, y and/or z"),
+        ('x = "91 N/mm"', 'x = "91 mm"', r"field 'rates.x' = '91 mm'"),
+        ('kind = "rubber"', 'kind = "foam"', r"top-level 'kind' = 'foam'"),
+        ('loss_angle = "5 deg"', 'loss_angle = "95 deg"', r"expected 0 to 90 deg"),
+    ],
+)
+def test_bad_rubber_files_are_named(tmp_path, old, new, pattern):
+    with pytest.raises(ParameterError, match=pattern):
+        load_mount(write(tmp_path, RUBBER.replace(old, new)))
+
+
+def test_a_rubber_file_is_not_an_hdm(tmp_path):
+    from hdm_mj.mount import load_model
+
+    with pytest.raises(ParameterError, match="is a rubber mount"):
+        load_model(write(tmp_path, RUBBER))

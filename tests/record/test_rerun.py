@@ -137,3 +137,17 @@ def test_the_real_viewer_draws_the_time_series(run, tmp_path):
     keep = os.environ.get("HDM_MJ_ARTIFACTS")
     if keep:
         shutil.copy(shot, keep)
+
+
+def test_harmonic_recording_holds_the_rig_histories(tmp_path, lumped_path):
+    from hdm_mj.mount import load_model
+    from hdm_mj.rig import dynamic_test
+
+    assert main(["harmonic", lumped_path, "--freq", "12", "--amp", "1", "--preload", "800", "--out", str(tmp_path),
+                 "--rerun"]) == 0
+    d = dynamic_test(load_model(lumped_path), 12.0, 1e-3, 800.0)
+    steps, t_ns, force = _series(str(tmp_path / "harmonic.rrd"), "/mount/lumped_notes/force")
+    np.testing.assert_array_equal(steps, np.arange(len(d.t)))
+    np.testing.assert_array_equal(force[:, 0], d.outputs["force"])
+    assert subprocess.run([RERUN, "rrd", "verify", str(tmp_path / "harmonic.rrd")], capture_output=True).returncode == 0
+    assert main(["harmonic", lumped_path, "--freq", "12", "--rerun"]) == 2  # needs --out
