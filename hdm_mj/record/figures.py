@@ -123,7 +123,7 @@ def plot_modes(path, result) -> Path:
     plt = _plt()
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.5), sharey=True)
     for ax, modes, title in ((axes[0], result.dynamic_stiffness, "(a) dynamic stiffness"),
-                             (axes[1], result.linearised, "(b) full linearisation")):  # noqa: E501
+                             (axes[1], result.linearised, "(b) full linearisation")):
         bottom = np.zeros(len(modes))
         for j, lab in enumerate(result.dof_labels):
             vals = np.array([max(md.energy[j], 0.0) for md in modes])
