@@ -34,8 +34,7 @@ import numpy as np
 
 from ..mount import MountModel
 
-__all__ = ["MARK_HDM", "MARK_DRIVE", "MARK_FORCE", "register_model", "install", "installed_path", "suspended",
-           "registered_models"]
+__all__ = ["MARK_HDM", "MARK_DRIVE", "MARK_FORCE", "register_model", "install", "installed_path", "suspended"]
 
 MARK_DRIVE = 7000.0
 MARK_FORCE = 7001.0
@@ -55,10 +54,6 @@ def register_model(model: MountModel) -> int:
         raise RuntimeError("more than 99 distinct mount models in one process")
     _models.append(model)
     return len(_models) - 1
-
-
-def registered_models() -> list[MountModel]:
-    return list(_models)
 
 
 # -- the reference (Python) path ------------------------------------------------------------

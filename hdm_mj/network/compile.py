@@ -74,7 +74,7 @@ class CompiledNetwork:
     Use :func:`compile_network` (or ``Network.compile``) to make one.
     """
 
-    def __init__(self, *, name, graph, causality, states, inputs, outputs, equations, derivs, source,
+    def __init__(self, *, name, graph, causality, states, inputs, outputs, equations, source,
                  namespace, units, aliases, supplied, numba_parts):
         self.name: str = name
         self.graph: FlatGraph = graph
@@ -83,7 +83,6 @@ class CompiledNetwork:
         self.inputs: list[Signal] = inputs
         self.outputs: list[Signal] = outputs
         self.ordered: list[Equation] = equations
-        self.derivative_exprs: list[str] = derivs
         self.source: str = source
         self.units: dict[str, str] = units
         self.aliases: dict[str, str] = aliases
@@ -505,7 +504,6 @@ def compile_network(network: Network, *, outputs: Sequence[str] = (), input_unit
         inputs=[Signal(nm, u) for nm, u in inputs.items()],
         outputs=[Signal(o, units.get(t, inputs.get(t, "1"))) for o, t in outs],
         equations=ordered,
-        derivs=derivs,
         source=source,
         namespace=namespace,
         units=units,

@@ -127,7 +127,7 @@ def linearize_scene(scene, *, h_q: float = 1e-7, h_v: float = 1e-6):
     f(np.zeros(n))
     M = np.zeros((m.nv, m.nv))
     mujoco.mj_fullM(m, d, M)
-    return A, M[np.ix_(free, free)], free, steps / 1e-6
+    return A, M[np.ix_(free, free)], free
 
 
 def _stiffness_parts(scene, free, d):
@@ -180,7 +180,7 @@ def modal_analysis(scene, *, amplitude_m: float = 1e-4, iterations: int = 30, cr
     from ..rig import sweep
 
     m = scene.model
-    A, M, free, _ = linearize_scene(scene)
+    A, M, free = linearize_scene(scene)
     labels = []
     for k in free:
         j = int(np.flatnonzero(m.jnt_dofadr == k)[0])
@@ -306,7 +306,6 @@ def _generalized_eig(K, M):
 
 def _inertia_tensor(m, body: int) -> np.ndarray:
     """Body inertia about its CG in the body frame (tensor convention), from MuJoCo's principal form."""
-    w, x, y, z = m.body_iquat[body]
     R = np.empty(9)
     mujoco.mju_quat2Mat(R, m.body_iquat[body])
     R = R.reshape(3, 3)

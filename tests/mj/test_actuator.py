@@ -10,12 +10,6 @@ from hdm_mj.mj import SceneError, SimulationDiverged, load_scene
 from tests.mj.conftest import DATA, ROOT, SCENES
 
 
-def _run(scene, seconds, *, state_only=False):
-    scene.reset()
-    res = scene.simulate(seconds)
-    return np.hstack([res.qpos, np.array([scene.data.act])[[0] * len(res.time)]]) if state_only else res
-
-
 def test_python_and_fast_paths_agree_over_a_scene_run():
     fast = load_scene(os.path.join(SCENES, "quarter_powertrain.xml"), excitation="road", eval_path="fast")
     slow = load_scene(os.path.join(SCENES, "quarter_powertrain.xml"), excitation="road", eval_path="python")
