@@ -80,10 +80,22 @@ def column_name(quantity: str, unit: str) -> str:
 
 @lru_cache(maxsize=1)
 def _registry():
-    import pint
+    import hashlib
+    import pickle
 
-    # the parsed definitions are cached on disk (pint's own cache): 0.03 s instead of 0.34 s per process
-    return pint.UnitRegistry(cache_folder=":auto:")
+    import pint
+    from platformdirs import user_cache_path  # pint's own dependency, where its ":auto:" cache lives
+
+    # The parsed definitions are cached on disk (pint's own cache): 0.03 s instead of 0.3 s per
+    # process. One folder per pint installation: pint's cache keeps the paths of the files it parsed,
+    # so one shared by two environments breaks in both when the first is deleted (FileNotFoundError
+    # on the deleted environment's constants_en.txt, met here); a cache that cannot be read is
+    # bypassed, never fatal.
+    folder = user_cache_path("pint", appauthor=False) / hashlib.sha256(pint.__file__.encode()).hexdigest()[:16]
+    try:
+        return pint.UnitRegistry(cache_folder=folder)
+    except (OSError, EOFError, ValueError, pickle.UnpicklingError):
+        return pint.UnitRegistry()
 
 
 class _LazyRegistry:

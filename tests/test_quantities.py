@@ -92,3 +92,29 @@ def test_study_inputs_and_scene_sources_take_quantities(lumped_scene_path):
     assert float(p["amplitude"]) == pytest.approx(5e-4, rel=1e-15) and float(p["frequency"]) == pytest.approx(12.0)
     with pytest.raises(ParameterError, match="parameter 'frequency'"):
         scene.set_drive(drive, frequency=Q(1, "mm"))
+
+
+def test_a_unit_cache_that_cannot_be_read_is_bypassed(monkeypatch):
+    """pint's disk cache keeps paths of the environment that wrote it; one that fails to load (here
+    made to raise as a deleted environment's did) must not stop a run: the registry is parsed anew."""
+    import pint
+
+    from hdm_mj import units
+
+    real = pint.UnitRegistry
+    calls = []
+
+    def registry(*args, **kwargs):
+        calls.append(kwargs.get("cache_folder"))
+        if kwargs.get("cache_folder") is not None:
+            raise FileNotFoundError("/gone/.venv/lib/python3.11/site-packages/pint/default_en.txt/constants_en.txt")
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(pint, "UnitRegistry", registry)
+    units._registry.cache_clear()
+    try:
+        ureg = units._registry()
+        assert ureg.Quantity(2.0, "mm").to("m").magnitude == 0.002
+        assert calls[0] is not None and calls[-1] is None
+    finally:
+        units._registry.cache_clear()
