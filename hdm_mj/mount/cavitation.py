@@ -55,7 +55,7 @@ from ..network.laws import interp_linear, jitable
 
 __all__ = ["Cavitation", "CavitationReport", "NO_FLOOR", "upper_pressure", "upper_chamber_gauge",
            "upper_chamber_gauge_with_air", "absolute_pressure", "release_rate", "cavitation_indicator",
-           "cavitation_report"]
+           "cavitation_report", "cavitation_statistics", "report_from_statistics", "VAPOUR_MATCH"]
 
 
 NO_FLOOR = -1e300  # a vapour "pressure" no chamber reaches: the law without a floor (constants are finite)
@@ -189,6 +189,25 @@ class CavitationReport:
                                 self.span + later.span)
 
 
+#: the vapour pressure is reached to within this share (the vapour floor holds the pressure there)
+VAPOUR_MATCH = 1e-9
+
+
+def cavitation_statistics(*, vapour_pressure: float) -> tuple[tuple[str, str, float], ...]:
+    """What :func:`cavitation_report` reads from a record, as (output, statistic, level) triples
+    for an integrator that reduces its samples as it goes: the lowest ``p_upper_abs``, the share
+    of samples with ``cavitating`` set, the share at the vapour pressure. The share of one period
+    times its length is the report's duration (:func:`report_from_statistics`)."""
+    return (("p_upper_abs", "min", 0.0), ("cavitating", "share_above", 0.5),
+            ("p_upper_abs", "share_at_or_below", vapour_pressure * (1.0 + VAPOUR_MATCH)))
+
+
+def report_from_statistics(values, span: float) -> CavitationReport:
+    """The report of a record of length ``span`` (s) from the values of :func:`cavitation_statistics`."""
+    p_min, below, at_vapour = (float(v) for v in values)
+    return CavitationReport(p_min, below * span, at_vapour * span, span)
+
+
 def cavitation_report(t, outputs, *, vapour_pressure: float) -> CavitationReport | None:
     """The cavitation of a uniformly sampled record (``t`` in s; ``outputs`` the mount's named
     output histories); None for a mount without the cavitation model (no ``p_upper_abs``).
@@ -204,6 +223,6 @@ def cavitation_report(t, outputs, *, vapour_pressure: float) -> CavitationReport
     dt = float(t[1] - t[0])
     p = np.asarray(outputs["p_upper_abs"], float)
     below = np.asarray(outputs["cavitating"], float) > 0.5
-    at_vapour = p <= vapour_pressure * (1.0 + 1e-9)
+    at_vapour = p <= vapour_pressure * (1.0 + VAPOUR_MATCH)
     return CavitationReport(float(p.min()), float(np.count_nonzero(below)) * dt,
                             float(np.count_nonzero(at_vapour)) * dt, dt * t.size)

@@ -14,7 +14,7 @@ from ..units import ParameterError, in_unit
 from .equilibrium import Equilibrium, equilibrium, rest
 from .graph import BASE_OUTPUTS, build_mount_network, outputs_of, wall_compliances
 from .params import IdentifiedMount, MountParams
-from .cavitation import CavitationReport, cavitation_report
+from .cavitation import CavitationReport, cavitation_report, cavitation_statistics, report_from_statistics
 from .unsteady import FIT_WOMERSLEY
 
 __all__ = ["MountModel", "Equilibrium", "InputLayout", "build_mount_network", "OUTPUTS"]
@@ -148,6 +148,21 @@ class MountModel:
         if getattr(self.params, "cavitation", None) is None:
             return None
         return cavitation_report(t, outputs, vapour_pressure=self.params.vapour_pressure)
+
+    def cavitation_statistics(self) -> tuple[tuple[int, str, float], ...] | None:
+        """The reductions of a record :meth:`cavitation_report` needs, as (output index, statistic,
+        level) triples for an integrator that reduces as it goes (None without the cavitation model);
+        :meth:`cavitation_report_from` turns their values into the report."""
+        if getattr(self.params, "cavitation", None) is None:
+            return None
+        names = self.output_names
+        return tuple((names.index(name), kind, level)
+                     for name, kind, level in cavitation_statistics(vapour_pressure=self.params.vapour_pressure))
+
+    @staticmethod
+    def cavitation_report_from(values, span: float) -> CavitationReport:
+        """The report of a record of ``span`` seconds from the values of :meth:`cavitation_statistics`."""
+        return report_from_statistics(values, span)
 
     # -- range of validity ------------------------------------------------------------------
     def stroke_limits(self) -> tuple[float, float]:

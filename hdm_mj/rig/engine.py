@@ -104,6 +104,7 @@ class EngineResult:
     x_end: np.ndarray  # (N, n) state at the end of the last window (a period boundary)
     trace: np.ndarray | None  # (N, W) complex K per window, when asked
     lane_steps: int  # RK4 steps of all lanes, idle ones included (lane use = steps.sum() / lane_steps)
+    monitors: np.ndarray | None = None  # (N, M) the window statistics asked for, over each case's last window
 
 
 class Engine:
@@ -125,7 +126,8 @@ class Engine:
         return self.parameters if parameters is None else self._compiled.run_vector(parameters)
 
     def run(self, batch: CaseBatch, *, workers: int = 1, lanes: int = DEFAULT_LANES, groups: int | None = None,
-            progress=None, trace_windows: int = 0, parameters: np.ndarray | None = None) -> EngineResult:
+            progress=None, trace_windows: int = 0, parameters: np.ndarray | None = None,
+            monitors: tuple = ()) -> EngineResult:
         """Integrate every case to its periodic steady state (see the module docstring).
 
         ``workers`` threads share ``groups`` groups of cases (default: one group per worker x 4, and
@@ -134,6 +136,10 @@ class Engine:
         each group; ``trace_windows`` > 0 keeps K of each case's first windows. ``parameters``: a
         vector of the network's layout (default the model's), e.g. ``compiled.parameter_vector(...)``;
         other values only in the vector form (the literal form's kernels hold their values).
+        ``monitors``: (output index, kind, level) triples, kind one of
+        :data:`~hdm_mj.rig.lanes.MONITOR_KINDS`: statistics of that output's samples (one at the
+        start of each step) over the last window of each case, the one its K comes from, at no
+        extra integration (``EngineResult.monitors``, one column per triple).
         """
         from . import lanes as ln
 
@@ -156,8 +162,9 @@ class Engine:
         order = np.argsort(-cost, kind="stable").astype(np.int64)
         g = max(1, min(N, groups if groups is not None else (1 if workers <= 1 else 4 * workers)))
         parts = [np.ascontiguousarray(order[i::g]) for i in range(g)]
+        mon, mon_out = self._monitors(monitors, N)
         args = (x0, fcase, icase, H0, D, int(lanes), fout, iout, x_end, trace, np.zeros((0, 0)), 1,
-                self._vector(parameters))
+                self._vector(parameters), mon, mon_out)
         lane_steps, done = 0, 0
         if workers <= 1 or g == 1:
             for p in parts:
@@ -176,7 +183,24 @@ class Engine:
         return EngineResult(fout[:, ln.O_KR] + 1j * fout[:, ln.O_KI], fout[:, ln.O_CHANGE], fout[:, ln.O_BOUND],
                             fout[:, ln.O_EST], iout[:, ln.O_WINDOWS], iout[:, ln.O_STEPS], iout[:, ln.O_NFINAL],
                             iout[:, ln.O_STATUS], x_end,
-                            (trace[..., 0] + 1j * trace[..., 1]) if trace_windows else None, int(lane_steps))
+                            (trace[..., 0] + 1j * trace[..., 1]) if trace_windows else None, int(lane_steps),
+                            mon_out if len(monitors) else None)
+
+    def _monitors(self, monitors, N: int):
+        """The compiled form of ``monitors`` (outputs, kinds, levels) and its (N, M) result array."""
+        from .lanes import MONITOR_KINDS
+
+        outs, kinds, levels = [], [], []
+        for j, kind, level in monitors:
+            if not 0 <= int(j) < self.n_outputs:
+                raise ValueError(f"monitor output {j}: expected an output index 0..{self.n_outputs - 1}")
+            if kind not in MONITOR_KINDS:
+                raise ValueError(f"monitor kind {kind!r}: expected one of {', '.join(MONITOR_KINDS)}")
+            outs.append(int(j))
+            kinds.append(MONITOR_KINDS[kind])
+            levels.append(float(level))
+        mon = (np.array(outs, np.int64), np.array(kinds, np.int64), np.array(levels, float))
+        return mon, np.full((N, len(outs)), np.nan)
 
     def record(self, x0, *, d0: float, amp: float, omega: float, preload: float, steps_per_period: int,
                periods: int, every: int = 1, parameters: np.ndarray | None = None
@@ -199,7 +223,7 @@ class Engine:
         x_end = np.zeros((1, n))
         self._group(np.zeros(1, np.int64), np.asarray(x0, float).reshape(1, n).copy(), fcase, icase,
                     np.zeros((1, n, n)), np.ones((1, n)), 1, np.zeros((1, 5)), np.zeros((1, 4), np.int64), x_end,
-                    np.zeros((1, 0, 2)), hist, int(every), self._vector(parameters))
+                    np.zeros((1, 0, 2)), hist, int(every), self._vector(parameters), *self._monitors((), 1))
         return hist[:, :self.n_outputs], hist[:, self.n_outputs:], x_end[0]
 
 

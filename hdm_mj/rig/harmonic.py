@@ -113,32 +113,24 @@ def sweep(model: MountModel, freq_hz, amp_m, preload_n, *, method: str = "time",
                            error_estimate=np.zeros(F.size), extrapolated=extrapolated)
     batch = harmonic_batch(model, F, A, P, rtol=rtol)
     groups = min(F.size, max(4 * workers if workers > 1 else 1, 10 if progress is not None else 1))
-    r = engine_for(model).run(batch, workers=workers, groups=groups, progress=progress)
+    statistics = model.cavitation_statistics()
+    r = engine_for(model).run(batch, workers=workers, groups=groups, progress=progress, monitors=statistics or ())
     info = {"rtol": rtol, "workers": workers, "steps": int(r.steps.sum()), "windows": int(r.windows.sum())}
     return SweepResult(model.name, "time", F, A, P, r.K, info, status=r.status,
                        error_estimate=r.settle_error + np.nan_to_num(r.resolution_error, nan=np.inf),
-                       extrapolated=extrapolated, cavitation=_sweep_cavitation(model, batch, r))
+                       extrapolated=extrapolated,
+                       cavitation=None if statistics is None else _sweep_cavitation(model, batch, r))
 
 
-def _sweep_cavitation(model: MountModel, batch: CaseBatch, r) -> dict[str, np.ndarray] | None:
-    """Each case's cavitation over one period of its settled orbit (None without the model).
-
-    The engine keeps no per-step outputs, so one more period is integrated from each case's end
-    state, one case per call: on the demo's 120-case grid of wang2005 this makes the sweep 1.5x
-    dearer in CPU (0.29 -> 0.43 s; batching these periods through the engine would recover most of
-    it). An unsettled case's period is not an orbit, so its values are NaN, as its K* is marked."""
-    if getattr(model.params, "cavitation", None) is None:
-        return None
-    eng = engine_for(model)
+def _sweep_cavitation(model: MountModel, batch: CaseBatch, r) -> dict[str, np.ndarray]:
+    """Each case's cavitation over the settled period its K* comes from, reduced by the engine as it
+    integrates (no extra period). An unsettled case's period is not an orbit, so its values are
+    NaN, as its K* is marked."""
     n = r.K.size
     out = {"p_upper_abs_min": np.full(n, np.nan), "cavitating_share": np.full(n, np.nan),
            "vapour_share": np.full(n, np.nan)}
     for i in np.flatnonzero(np.asarray(r.status) == SETTLED):
-        steps = int(r.steps_per_period[i])
-        ys, _, _ = eng.record(r.x_end[i], d0=batch.d0[i], amp=batch.amp[i], omega=batch.omega[i],
-                              preload=batch.preload[i], steps_per_period=steps, periods=1)
-        t = np.arange(steps) * (2 * np.pi / batch.omega[i] / steps)
-        rep = model.cavitation_report(t, {name: ys[:, j] for j, name in enumerate(model.output_names)})
+        rep = model.cavitation_report_from(r.monitors[i], 2 * np.pi / batch.omega[i])
         out["p_upper_abs_min"][i] = rep.min_absolute_pressure
         out["cavitating_share"][i] = rep.fraction
         out["vapour_share"][i] = rep.vapour_duration / rep.span

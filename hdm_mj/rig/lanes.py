@@ -25,7 +25,8 @@ import math
 import numpy as np
 
 __all__ = ["SETTLED", "UNSETTLED", "UNRESOLVED", "DIVERGED", "STATUS_NAMES", "SETTLE_SHARE", "RESOLUTION_SHARE",
-           "RICHARDSON_DIVISOR", "MAX_REFINEMENTS", "CONTRACTION_FLOOR", "RESIDUAL_GROWTH", "PHASE_RESYNC", "compile_lanes"]
+           "RICHARDSON_DIVISOR", "MAX_REFINEMENTS", "CONTRACTION_FLOOR", "RESIDUAL_GROWTH", "PHASE_RESYNC",
+           "MONITOR_KINDS", "compile_lanes"]
 
 # What settled and resolved mean. The constants live here, beside the code that compiles them in:
 # numba's cache of these functions is keyed on this file, so changing one recompiles them.
@@ -52,6 +53,11 @@ RESIDUAL_GROWTH = 10.0
 #: steps between exact phase evaluations; the phase is rotated in between (a few ulp of drift)
 PHASE_RESYNC = 16
 
+
+#: statistics of one output over each window (the engine keeps a case's last: the window whose K
+#: is reported): its lowest sample, the share of samples above a level, the share at or below one
+MON_MIN, MON_SHARE_ABOVE, MON_SHARE_AT_OR_BELOW = range(3)
+MONITOR_KINDS = {"min": MON_MIN, "share_above": MON_SHARE_ABOVE, "share_at_or_below": MON_SHARE_AT_OR_BELOW}
 
 # rows of the per-lane float array lf
 T, DT, CO, SI, CS, SS, CH, SH, D0, X, WX, P, AR, AI, KR, KI, KLR, KLI, DPREV, RPREV = range(20)

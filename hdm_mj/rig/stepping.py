@@ -20,7 +20,7 @@ from hdm_mj.rig import lanes as ln
 
 NX, NY, NU, IV, IX, IP, JF = 1, 1, 1, 0, 1, -1, 0
 RESYNC = ln.PHASE_RESYNC
-COMPILED = ("inputs", "half_turn", "rk4_step", "step_lanes", "group")
+COMPILED = ("inputs", "half_turn", "rk4_step", "monitor", "step_lanes", "group")
 
 
 def kernel_many(ts, x, u, dx, y, p):  # the network's kernel: (N,), (NX, N), (NU, N), parameters -> (NX, N), (NY, N)
@@ -68,11 +68,30 @@ def rk4_step(x, lf, u, y, ys, k, xt, p):
             x[i, l] += lf[ln.DT, l] / 6.0 * (k[0, i, l] + 2.0 * k[1, i, l] + 2.0 * k[2, i, l] + k[3, i, l])
 
 
-def step_lanes(x, lf, li, u, y, ys, k, xt, hist, every, p):
+def monitor(acc, mj, mk, mlev, y, l, kw, n, c, mon_out):
+    """Lane l's window statistics (see :data:`hdm_mj.rig.lanes.MONITOR_KINDS`) with the outputs
+    ``y`` at the start of its step ``kw`` (0-based) of ``n``: restarted at the window's first
+    step, written to its case's row of ``mon_out`` at the last (so a case keeps its last window)."""
+    for m in range(mj.shape[0]):
+        v = y[mj[m], l]
+        if kw == 0:
+            acc[m, l] = math.inf if mk[m] == ln.MON_MIN else 0.0
+        if mk[m] == ln.MON_MIN:
+            acc[m, l] = min(acc[m, l], v)
+        elif mk[m] == ln.MON_SHARE_ABOVE:
+            acc[m, l] += 1.0 if v > mlev[m] else 0.0
+        else:
+            acc[m, l] += 1.0 if v <= mlev[m] else 0.0
+        if kw == n - 1:
+            mon_out[c, m] = acc[m, l] if mk[m] == ln.MON_MIN else acc[m, l] / n
+
+
+def step_lanes(x, lf, li, u, y, ys, k, xt, hist, every, p, mon, acc, mon_out):
     """Step all lanes until one of them ends its window; returns the steps taken. Each step adds
-    the force at its start to the first-harmonic sums and takes the exact phase every RESYNC
-    steps; with a history, lane 0's outputs and state at the start of every ``every``-th step
-    are kept."""
+    the force at its start to the first-harmonic sums (and to the window statistics ``mon`` =
+    (outputs, kinds, levels) kept in ``acc``) and takes the exact phase every RESYNC steps; with a
+    history, lane 0's outputs and state at the start of every ``every``-th step are kept."""
+    mj, mk, mlev = mon
     L = x.shape[1]
     steps = 0
     while True:
@@ -97,6 +116,8 @@ def step_lanes(x, lf, li, u, y, ys, k, xt, hist, every, p):
             F = y[JF, l]
             lf[ln.AR, l] += F * lf[ln.CS, l]
             lf[ln.AI, l] += F * lf[ln.SS, l]
+            if mj.shape[0] > 0:
+                monitor(acc, mj, mk, mlev, y, l, li[ln.KW, l], li[ln.N, l], li[ln.CASE, l], mon_out)
             kw = li[ln.KW, l] + 1
             li[ln.KW, l] = kw
             if kw == li[ln.N, l]:
@@ -109,16 +130,18 @@ def step_lanes(x, lf, li, u, y, ys, k, xt, hist, every, p):
             return steps
 
 
-def group(order, x0, fcase, icase, H0, D, lanes, fout, iout, x_out, trace, hist, every, p):
+def group(order, x0, fcase, icase, H0, D, lanes, fout, iout, x_out, trace, hist, every, p, mon, mon_out):
     """Run the cases ``order`` in ``lanes`` lanes until each has ended; returns the lane steps.
 
     With a history (``hist`` with rows), the one case is recorded instead: its windows are run
     as they are (no settling steps, no levels) until its window budget, sampling every
-    ``every`` steps. ``p``: the network's parameter vector, passed to every kernel call."""
+    ``every`` steps. ``p``: the network's parameter vector, passed to every kernel call.
+    ``mon`` = (outputs, kinds, levels) of the window statistics written to ``mon_out`` (N, M)."""
     nc = order.shape[0]
     L = min(lanes, nc)
     x, xb, zp, Fp, lf, li, H = ln.new_lanes(NX, L)
     work = np.zeros((5, NX))
+    acc = np.zeros((mon[0].shape[0], L))
     for l in range(L):
         ln.load(l, order[l], x0, fcase, icase, H0, x, xb, lf, li, H)
     nxt, active, lane_steps = L, L, 0
@@ -126,12 +149,13 @@ def group(order, x0, fcase, icase, H0, D, lanes, fout, iout, x_out, trace, hist,
     while active > 0:
         if nxt >= nc and 0 < active <= L // 2:
             # no case left to load: go on with the running lanes only
+            acc = np.ascontiguousarray(acc[:, np.flatnonzero(li[ln.CASE] >= 0)])
             x, xb, zp, Fp, lf, li, H = ln.narrow(x, xb, zp, Fp, lf, li, H)
             L = active
         u, y, ys = np.zeros((NU, L)), np.zeros((NY, L)), np.zeros((NY, L))
         k, xt = np.zeros((4, NX, L)), np.zeros((NX, L))
         while active > 0 and not (nxt >= nc and active <= L // 2):
-            lane_steps += L * step_lanes(x, lf, li, u, y, ys, k, xt, hist, every, p)
+            lane_steps += L * step_lanes(x, lf, li, u, y, ys, k, xt, hist, every, p, mon, acc, mon_out)
             for l in range(L):
                 if li[ln.ENDED, l] == 0:
                     continue
