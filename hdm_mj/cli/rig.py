@@ -146,7 +146,7 @@ def run_static(args) -> int:
 def run_harmonic(args) -> int:
     from ..mount import load_model
     from ..record import write_history_csv
-    from ..record.summary import format_dynamic_test
+    from ..record.summary import format_dynamic_test, format_error_estimate
     from ..rig import dynamic_test
 
     require_out(args, "--rerun", "the recording is written to DIR/harmonic.rrd")
@@ -160,7 +160,7 @@ def run_harmonic(args) -> int:
         from ..errors import ComputationError
 
         raise ComputationError(f"{model.name}: dynamic test {args.freq:g} Hz, {args.amp:g} mm, {args.preload:g} N "
-                               f"ended {d.status_name} (estimated error {d.error_estimate:.2g} against --rtol "
+                               f"ended {d.status_name} (estimated error {format_error_estimate(d.error_estimate, '.2g')} against --rtol "
                                f"{args.rtol:g}): no result written; try a larger --rtol or a smaller amplitude")
     print(f"{model.name}: dynamic test {args.freq:g} Hz, amplitude {args.amp:g} mm, preload {args.preload:g} N")
     print(format_dynamic_test(d, cavitation=model.cavitation_report(d.t, d.outputs)))
@@ -234,7 +234,7 @@ def run_sweep(args) -> int:
     import numpy as np
 
     from ..mount import load_model
-    from ..record.summary import format_sweep_peaks
+    from ..record.summary import format_largest_error, format_sweep_peaks
     from ..rig.peaks import sweep_peaks
     from ..workflows import run_sweep as sweep_job
 
@@ -259,8 +259,8 @@ def run_sweep(args) -> int:
     if cavitation:
         print(f"  {cavitation}")
     if res.method == "time":
-        print(f"  settled {int(np.sum(res.settled))} of {res.K.size} cases; largest estimated error of K* "
-              f"{np.max(res.error_estimate):.1e} (rtol {args.rtol:g})")
+        print(f"  settled {int(np.sum(res.settled))} of {res.K.size} cases; "
+              f"{format_largest_error(res.error_estimate, res.settled)} (rtol {args.rtol:g})")
     _warn(res.problems())
     if measured is not None:
         print(_sweep_compare_line(measured, res))

@@ -10,7 +10,22 @@ import numpy as np
 from ..units import in_unit
 
 __all__ = ["format_static_test", "format_dynamic_test", "format_cavitation", "format_sweep_peaks", "format_modes",
-           "format_transmitted_forces"]
+           "format_transmitted_forces", "format_error_estimate", "format_largest_error"]
+
+
+def format_error_estimate(err: float, spec: str = ".1e") -> str:
+    """An error estimate for a summary; an infinite one (a case that ended before its error could be
+    estimated: unsettled, diverged) says so instead of printing inf."""
+    err = float(err)
+    return format(err, spec) if np.isfinite(err) else "not estimated"
+
+
+def format_largest_error(errors, settled) -> str:
+    """'largest estimated error of K* ...' over the settled cases of a batch."""
+    errors, settled = np.atleast_1d(np.asarray(errors, float)), np.atleast_1d(np.asarray(settled, bool))
+    if not settled.any():
+        return "no case settled: no error estimate"
+    return f"largest estimated error of K* {format_error_estimate(np.max(errors[settled]))}"
 
 
 def format_static_test(st) -> str:

@@ -16,7 +16,7 @@ import numpy as np
 
 from ..record import write_history_csv, write_static_csv
 from ..record.outputs import OutputFolder
-from ..record.summary import format_dynamic_test
+from ..record.summary import format_dynamic_test, format_error_estimate
 from ..units import from_unit, in_unit
 
 __all__ = ["run_demo", "DemoResult", "DEFAULT_MOUNT", "DEFAULT_SCENE", "DYNAMIC_TEST_FREQUENCIES", "STAGES"]
@@ -88,7 +88,7 @@ class DemoResult:
         what, f, a, status, err = bad[0]
         return [f"  harmonic cases             {len(bad)} of {n} NOT settled (settled = 0 in the CSV; peaks above "
                 "may be affected)",
-                f"    worst: {what} {f:.3g} Hz, {a:g} mm: {status}, estimated error {err:.2g}"]
+                f"    worst: {what} {f:.3g} Hz, {a:g} mm: {status}, estimated error {format_error_estimate(err, '.2g')}"]
 
 
 def run_demo(out: OutputFolder, *, mount: str = DEFAULT_MOUNT, scene_path: Path = DEFAULT_SCENE,

@@ -48,3 +48,14 @@ def test_the_demo_exits_3_naming_the_worst_case_when_a_case_did_not_settle(tmp_p
     captured = capsys.readouterr()
     assert "1 of 5 NOT settled" in captured.out
     assert "sweep 9.43 Hz, 1 mm, unsettled" in captured.err and "Traceback" not in captured.err
+
+
+def test_an_error_that_could_not_be_estimated_is_said_so_not_printed_as_inf():
+    """An unsettled case's estimate is inf (its resolution was never estimated): the summaries say
+    'not estimated', and a batch's largest estimate is over its settled cases only."""
+    from hdm_mj.record.summary import format_error_estimate, format_largest_error
+
+    assert format_error_estimate(float("inf")) == "not estimated"
+    assert format_error_estimate(2.5e-6) == "2.5e-06"
+    assert format_largest_error([1e-6, float("inf"), 3e-6], [True, False, True]) == "largest estimated error of K* 3.0e-06"
+    assert format_largest_error([float("inf")], [False]) == "no case settled: no error estimate"
