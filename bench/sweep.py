@@ -9,8 +9,8 @@ period of the periodic steady state), all on the same compiled right-hand side (
 numba kernel):
 - **rig**: ``hdm_mj.rig.sweep`` on one core (median of runs interleaved with the baseline), at the
   loosest of its tolerances that keeps |K*| within 1e-6 of the reference;
-- **LSODA**, the baseline: scipy's LSODA from the paper's start (the preload equilibrium, fluid at
-  rest), period after period until K* settles by the same criterion as the rig's (change between
+- **LSODA**, the baseline: scipy's LSODA from the rig's start (``--from-rest``: the paper's, the
+  preload equilibrium with the fluid at rest; see :data:`FROM_REST`), period after period until K* settles by the same criterion as the rig's (change between
   periods, scaled by the observed contraction, below a quarter of 1e-6), at the loosest of its
   tolerances that keeps |K*| within 1e-6;
 - **DOP853** at rtol 1e-11, the reference: Newton shooting on the period map (Jacobian by finite
@@ -23,7 +23,7 @@ CPU cycle measured here, plus the measured cost of each transcendental call and 
 four evaluations per RK4 step plus the stage arithmetic). Targets: ratio >= 1000 (default mount,
 lumped mount), >= 200 (default mount, issue 12), ns per case-step within 2x of the floor.
 
-    python bench/sweep.py [--quick] [--default-only | --lumped-only]   # --quick: 10 frequencies
+    python bench/sweep.py [--quick] [--default-only | --lumped-only] [--from-rest]   # --quick: 10 frequencies
 """
 
 from __future__ import annotations
@@ -127,23 +127,24 @@ def settled_period(model, batch, r, c, samples=64):
     return xs.T
 
 
-def lsoda_case(model, f, X, rtol, orbit, *, max_periods=4000):
-    """LSODA from the preload equilibrium at rest, period by period until K* settles; returns
-    (K*, periods), K* NaN when the case spent its CPU budget :data:`LSODA_BUDGET_S`."""
+def lsoda_case(model, f, X, rtol, orbit, start=None, *, max_periods=4000):
+    """LSODA from ``start`` (default: the preload equilibrium at rest), period by period until K*
+    settles; returns (K*, periods), K* NaN when the case spent its CPU budget :data:`LSODA_BUDGET_S`."""
     try:
-        return _lsoda_case(model, f, X, rtol, orbit, max_periods)
+        return _lsoda_case(model, f, X, rtol, orbit, start, max_periods)
     except OverBudget:
         return complex(np.nan, np.nan), -1
 
 
-def _lsoda_case(model, f, X, rtol, orbit, max_periods):
+def _lsoda_case(model, f, X, rtol, orbit, start, max_periods):
     rhs = DrivenRHS(model, f, X, PRELOAD, budget_s=LSODA_BUDGET_S)
     D, Kscale, sysl = _scales(model, f, X, orbit)
     T = 1 / f
     atol = np.concatenate([rtol * D, [rtol * Kscale * T] * 2])
     slow = 1 / min(-p.real for p in sysl.poles() if abs(p) > 1e-9 * np.abs(sysl.poles()).max())
     decay = math.exp(-T / slow)
-    z = np.concatenate([model.initial_state(model.equilibrium(PRELOAD)), [0.0, 0.0]])
+    rest = model.initial_state(model.equilibrium(PRELOAD))
+    z = np.concatenate([rest if start is None else np.asarray(start, float), [0.0, 0.0]])
     K_prev, d_prev, K = None, 0.0, np.nan
     for w in range(max_periods):
         sol = solve_ivp(rhs, (w * T, (w + 1) * T), z, method="LSODA", rtol=rtol, atol=atol)
@@ -408,6 +409,7 @@ def bench_mount(name, model, freqs, costs):
         if err_rig <= TARGET_ERROR:
             break
     rig_whole, rig_engine = [], []
+    start_batch = harmonic_batch(model, res.freq_hz, res.amp_m, res.preload_n, rtol=rtol)
     for lrtol in LSODA_RTOLS:
         lsoda_t, lsoda_K, periods = [], [], []
         for i, (f, a) in enumerate(zip(res.freq_hz, res.amp_m)):
@@ -416,13 +418,16 @@ def bench_mount(name, model, freqs, costs):
                 rig_whole += w
                 rig_engine += e
             t0 = time.process_time()
-            K, p = lsoda_case(model, f, a, lrtol, orbits[i])
+            K, p = lsoda_case(model, f, a, lrtol, orbits[i], None if FROM_REST else start_batch.x0[i])
             lsoda_t.append(time.process_time() - t0)
             lsoda_K.append(K)
             periods.append(p)
         finished = np.isfinite(np.array(lsoda_K))
         err_lsoda = abs_error(np.where(finished, np.array(lsoda_K), ref), ref)  # over the finished cases
-        if err_lsoda <= TARGET_ERROR or not finished.all():  # a tighter rtol only takes longer
+        # a tolerance whose finished cases miss the target is not the comparison the target asks
+        # for, even when some cases spent their budget (a tighter one only takes longer, so the
+        # ratio at the first tolerance that meets it stays a lower bound)
+        if err_lsoda <= TARGET_ERROR:
             break
     t_rig, t_engine, t_lsoda = float(np.median(rig_whole)), float(np.median(rig_engine)), float(np.sum(lsoda_t))
     steps = res.info["steps"]
@@ -434,10 +439,11 @@ def bench_mount(name, model, freqs, costs):
           f"settled {int(res.settled.sum())}/{res.K.size}")
     capped = int((~finished).sum())
     bound = ">=" if capped else "  "
-    print(f"  LSODA rtol {lrtol:g}, from rest          : {t_lsoda * 1e3:9.1f} ms; "
+    print(f"  LSODA rtol {lrtol:g}, {'from rest' if FROM_REST else 'rig start'}          : {t_lsoda * 1e3:9.1f} ms; "
           f"{np.mean(np.array(periods)[finished]):.1f} periods per finished case; {capped} of {finished.size} cases "
           f"stopped at the {LSODA_BUDGET_S:g} s CPU budget (counted at it)")
-    print(f"  speed ratio (CPU time)                : {bound}{t_lsoda / t_rig:7.0f} x")
+    met = "" if err_lsoda <= TARGET_ERROR else f" (LSODA misses the {TARGET_ERROR:g} target even at rtol {lrtol:g})"
+    print(f"  speed ratio (CPU time)                : {bound}{t_lsoda / t_rig:7.0f} x{met}")
     print(f"  max |K*| error vs DOP853 {REFERENCE_RTOL:g}     : rig {err_rig:.2e}, LSODA {err_lsoda:.2e} (finished "
           f"cases) (target <= {TARGET_ERROR:g}); {int((~np.isfinite(ref)).sum())} cases without a reference "
           f"(DOP853 over its {REFERENCE_BUDGET_S:g} s budget), not checked")
@@ -445,6 +451,16 @@ def bench_mount(name, model, freqs, costs):
           f"per evaluation {', '.join(f'{k} {v:.1f}' for k, v in sorted(calls.items())) or 'no costly calls'}); "
           f"ratio {ns_step / floor:.2f} (target <= 2)")
     return t_lsoda / t_rig
+
+
+#: LSODA's start: the rig's (the linear model's periodic orbit with the conserved fluid volume of
+#: the equilibrium), or with ``--from-rest`` the paper's (the preload equilibrium, fluid at rest).
+#: The default mount's steady state depends on its history: a start from rest releases air in its
+#: first periods, and the residual air (which does not redissolve, issue 12) stays, so at 1 mm
+#: above ~20 Hz LSODA from rest settles on an orbit whose |K*| differs from the rig's by 1.4-1.9e-4
+#: (checked with the rig's own RK4 from rest: 60 periods, period-to-period change below 1e-8),
+#: and the two would not compute the same K*. From the same start they do.
+FROM_REST = "--from-rest" in sys.argv
 
 
 def main():
