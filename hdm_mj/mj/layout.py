@@ -8,8 +8,8 @@ of both structs that the Python bindings expose as an array must hold the addres
 and the size and scalar fields must equal the bindings' values; ``mjtNum`` must be double. A
 failed check means the fast path cannot be trusted on this MuJoCo build (see :mod:`.plugin`).
 
-The numba helpers at the bottom turn an address into a typed pointer (``ptr_f64(addr)``) so that
-compiled code can read ``carray(ptr_f64(load_u64(d + OFF_ACT)), n)``.
+The numba helpers at the bottom turn an address into an array view (``f64_view(addr, n)``) so that
+compiled code can read ``f64_view(load_u64(d + OFF_ACT), n)``.
 """
 
 from __future__ import annotations
@@ -23,8 +23,8 @@ import numpy as np
 from numba import types
 from numba.extending import intrinsic
 
-__all__ = ["Layout", "LayoutError", "build_layout", "check_layout", "struct_type", "pointer_to", "ptr_f64", "ptr_i32",
-           "ptr_u8", "ptr_u64", "load_u64", "as_voidptr", "address_of", "atomic_add", "call_stage"]
+__all__ = ["Layout", "LayoutError", "build_layout", "check_layout", "struct_type", "view_of", "f64_view", "u8_view",
+           "u64_view", "load_u64", "as_voidptr", "address_of", "atomic_add", "call_stage"]
 
 #: C scalar types of the introspected structs
 _SCALARS = {
@@ -206,24 +206,41 @@ def check_layout(layout: Layout, model: mujoco.MjModel, data: mujoco.MjData, m_a
 
 # -- typed pointers for compiled code ---------------------------------------------------------
 
-def pointer_to(dtype):
-    """An intrinsic turning a uint64 address into a typed pointer (numba type ``dtype``)."""
+def view_of(dtype):
+    """An intrinsic ``view(addr, n)``: the ``n`` elements of numba type ``dtype`` at the uint64
+    address ``addr`` as a 1-D C-contiguous array that owns nothing.
+
+    Unlike ``numba.carray`` (an overloaded function returning the array it makes), it is built in
+    place, so code compiled without numba's reference counting (``_nrt=False``, see
+    :mod:`.kernel`) can use it: the callbacks run on memory MuJoCo and the blocks own.
+    """
+    arrty = types.Array(dtype, 1, "C")
+
     @intrinsic
-    def cast(typingctx, addr):
-        sig = types.CPointer(dtype)(types.uint64)
+    def view(typingctx, addr, n):
+        if not isinstance(n, types.Integer):
+            return None
+        sig = arrty(types.uint64, n)
 
         def codegen(context, builder, signature, args):
-            return builder.inttoptr(args[0], context.get_value_type(types.CPointer(dtype)))
+            from numba.np.arrayobj import make_array, populate_array
+
+            itemsize = context.get_abi_sizeof(context.get_data_type(dtype))
+            data = builder.inttoptr(args[0], context.get_data_type(dtype).as_pointer())
+            ary = make_array(arrty)(context, builder)
+            populate_array(ary, data=data, shape=[context.cast(builder, args[1], signature.args[1], types.intp)],
+                           strides=[context.get_constant(types.intp, itemsize)],
+                           itemsize=context.get_constant(types.intp, itemsize), meminfo=None)
+            return ary._getvalue()
 
         return sig, codegen
 
-    return cast
+    return view
 
 
-ptr_f64 = pointer_to(types.float64)
-ptr_i32 = pointer_to(types.int32)
-ptr_u8 = pointer_to(types.uint8)
-ptr_u64 = pointer_to(types.uint64)
+f64_view = view_of(types.float64)
+u8_view = view_of(types.uint8)
+u64_view = view_of(types.uint64)
 
 
 @intrinsic

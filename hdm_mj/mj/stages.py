@@ -17,7 +17,9 @@ function knows one kind:
 - a force: a harmonic or step force or torque.
 
 Offsets into mjModel/mjData are those of :mod:`.layout`, checked before these are compiled. Nothing
-is allocated per call: work arrays live in the block's scratch.
+is allocated per call: work arrays live in the block's scratch, and every callback views memory
+through :func:`~.layout.view_of` and is compiled without numba's reference counting, as the HDM's
+kernel is (:mod:`.kernel`: its laws inlined, no call into NRT on the hot path).
 """
 
 from __future__ import annotations
@@ -26,10 +28,11 @@ import math
 
 import numba
 import numpy as np
-from numba import carray, cfunc, types
+from numba import cfunc, types
 
 from . import blocks as B
-from .layout import Layout, address_of, as_voidptr, atomic_add, call_stage, load_u64, pointer_to, ptr_f64, ptr_u8, ptr_u64
+from .kernel import plugin_kernel
+from .layout import Layout, address_of, as_voidptr, atomic_add, call_stage, f64_view, load_u64, u8_view, u64_view, view_of
 
 __all__ = ["EntryPoints", "build_entry_points", "build_hdm_stage", "build_rubber_stage", "build_drive_stage",
            "build_force_stage", "drive_force", "source_force"]
@@ -37,31 +40,33 @@ __all__ = ["EntryPoints", "build_entry_points", "build_hdm_stage", "build_rubber
 _STAGE_SIG = types.void(types.voidptr, types.voidptr, types.uint64, types.int32)
 
 
-def _record_pointer(dtype: np.dtype):
-    """uint64 address -> pointer to a record of ``dtype``."""
-    return pointer_to(numba.from_dtype(dtype))
+def _record_view(dtype: np.dtype):
+    """(uint64 address, n) -> the n records of ``dtype`` there, in place."""
+    return view_of(numba.from_dtype(dtype))
 
 
-_header_ptr = _record_pointer(B.HEADER)
+_header_view = _record_view(B.HEADER)
 HSIZE = B.HEADER.itemsize
+#: every callback is compiled without numba's reference counting (see .kernel): it only views memory
+_NO_NRT = {"_nrt": False}
 
 
-@numba.njit(inline="always")
+@numba.njit(inline="always", **_NO_NRT)
 def header_at(blk):
     """The block's header record (in place)."""
-    return carray(_header_ptr(blk), (1,))
+    return _header_view(blk, 1)
 
 
-@numba.njit(inline="always")
+@numba.njit(inline="always", **_NO_NRT)
 def f64(addr):
     """A one-element float64 view at ``addr``."""
-    return carray(ptr_f64(addr), (1,))
+    return f64_view(addr, 1)
 
 
-@numba.njit(inline="always")
+@numba.njit(inline="always", **_NO_NRT)
 def element(array_field, i):
     """A one-element view of element ``i`` of the float64 array whose pointer is at ``array_field``."""
-    return carray(ptr_f64(load_u64(array_field) + np.uint64(8 * i)), (1,))
+    return f64_view(load_u64(array_field) + np.uint64(8 * i), 1)
 
 
 # -- the signal laws (plain Python: the reference path calls them as they are) ---------------
@@ -114,45 +119,45 @@ def build_entry_points(layout: Layout) -> EntryPoints:
     O_PD = layout.data["plugin_data"]
     free = B.libmujoco().mju_free
 
-    @numba.njit(inline="always")
+    @numba.njit(inline="always", **_NO_NRT)
     def block_of(d, instance):
         return load_u64(load_u64(address_of(d) + O_PD) + np.uint64(8 * instance))
 
-    @cfunc(types.void(types.voidptr, types.voidptr, types.int32))
+    @cfunc(types.void(types.voidptr, types.voidptr, types.int32), **_NO_NRT)
     def act_dot(m, d, instance):
         blk = block_of(d, instance)
         if blk != 0:
             call_stage(header_at(blk)[0].stage, m, d, blk, B.MODE_ACT_DOT)
 
-    @cfunc(types.void(types.voidptr, types.voidptr, types.int32, types.int32))
+    @cfunc(types.void(types.voidptr, types.voidptr, types.int32, types.int32), **_NO_NRT)
     def compute(m, d, instance, capability):
         blk = block_of(d, instance)
         if blk != 0:
             call_stage(header_at(blk)[0].stage, m, d, blk, B.MODE_COMPUTE)
 
-    @numba.njit(inline="always")
+    @numba.njit(inline="always", **_NO_NRT)
     def copy_params(dst, src):
         h = header_at(dst)[0]
         n = h.params_bytes // 8
-        a = carray(ptr_f64(dst + np.uint64(HSIZE)), (n,))
-        b = carray(ptr_f64(src), (n,))
+        a = f64_view(dst + np.uint64(HSIZE), n)
+        b = f64_view(src, n)
         for k in range(n):
             a[k] = b[k]
         h.fresh = 0
 
-    @cfunc(types.void(types.voidptr, types.voidptr, types.voidptr, types.int32))
+    @cfunc(types.void(types.voidptr, types.voidptr, types.voidptr, types.int32), **_NO_NRT)
     def reset(m, plugin_state, plugin_data, instance):
         blk = address_of(plugin_data)
         if blk != 0:
             copy_params(blk, blk + np.uint64(HSIZE) + np.uint64(header_at(blk)[0].params_bytes))
 
-    @cfunc(types.void(types.voidptr, types.voidptr, types.voidptr, types.int32))
+    @cfunc(types.void(types.voidptr, types.voidptr, types.voidptr, types.int32), **_NO_NRT)
     def copy(dest, m, src, instance):
         a, b = block_of(dest, instance), block_of(src, instance)
         if a != 0 and b != 0 and a != b:
             copy_params(a, b + np.uint64(HSIZE))
 
-    @cfunc(types.void(types.voidptr, types.int32))
+    @cfunc(types.void(types.voidptr, types.int32), **_NO_NRT)
     def destroy(d, instance):
         slot = load_u64(address_of(d) + O_PD) + np.uint64(8 * instance)
         blk = load_u64(slot)
@@ -160,7 +165,7 @@ def build_entry_points(layout: Layout) -> EntryPoints:
             counter = header_at(blk)[0].counter
             if counter != 0:
                 atomic_add(counter, -1)
-            carray(ptr_u64(slot), (1,))[0] = 0
+            u64_view(slot, 1)[0] = 0
             free(as_voidptr(blk))
 
     @cfunc(types.int32(types.voidptr, types.int32))
@@ -179,44 +184,46 @@ def _data_offsets(layout: Layout):
 
 
 def build_hdm_stage(layout: Layout, compiled, input_index: tuple[int, int, int]):
-    """The stage function of one mount model (its generated kernel inlined).
+    """The stage function of one mount model, calling its kernel in the plugin's form (:mod:`.kernel`).
 
     The model's parameter vector is a global of the stage, so numba freezes it as constants: a
-    stage is compiled per kind (per parameter set) anyway, and the kernel it inlines is the
-    structure's, shared with the rig (cached once per structure).
+    stage is compiled per kind (per parameter set) anyway; the kernel (literal form, its values in
+    its text) is cached on disk per model. The stage is compiled without NRT as the kernel is
+    (with NRT where the rig's kernel has to serve).
 
     Scratch: u (inputs), y (outputs), x1 (actearly states), dx1 (derivatives for a compute without
     act_dot, and at x1).
     """
     O_ACT, O_ACTDOT, O_LEN, O_VEL, O_FRC, O_TIME, _ = _data_offsets(layout)
     O_EARLY, O_STEP = layout.model["actuator_actearly"], layout.timestep
-    kernel = compiled.njit().kernel
+    served = plugin_kernel(compiled)
+    kernel, options = served.kernel, served.options
     P = compiled.parameters
     NX, NU, NY = compiled.n_states, len(compiled.inputs), len(compiled.outputs)
     IV, IX, IP = input_index
     SCR = HSIZE + B.HDM_PARAMS.itemsize * 2
-    params_at = _record_pointer(B.HDM_PARAMS)
+    params_at = _record_view(B.HDM_PARAMS)
 
-    @numba.njit
+    @numba.njit(inline="always", **options)
     def evaluate(m, d, blk, h, mode):
         ma, da = address_of(m), address_of(d)
         i = h.actuators[0]
         scr = blk + np.uint64(SCR)
-        u = carray(ptr_f64(scr), (NU,))
-        y = carray(ptr_f64(scr + np.uint64(8 * NU)), (NY,))
-        x1 = carray(ptr_f64(scr + np.uint64(8 * (NU + NY))), (NX,))
-        dx1 = carray(ptr_f64(scr + np.uint64(8 * (NU + NY + NX))), (NX,))
+        u = f64_view(scr, NU)
+        y = f64_view(scr + np.uint64(8 * NU), NY)
+        x1 = f64_view(scr + np.uint64(8 * (NU + NY)), NX)
+        dx1 = f64_view(scr + np.uint64(8 * (NU + NY + NX)), NX)
         u[IV] = element(da + O_VEL, i)[0]
         u[IX] = element(da + O_LEN, i)[0]
         if IP >= 0:
-            u[IP] = carray(params_at(blk + np.uint64(HSIZE)), (1,))[0].preload
+            u[IP] = params_at(blk + np.uint64(HSIZE), 1)[0].preload
         t = f64(da + O_TIME)[0]
-        x = carray(ptr_f64(load_u64(da + O_ACT) + np.uint64(8 * h.act_adr)), (NX,))
-        dx = carray(ptr_f64(load_u64(da + O_ACTDOT) + np.uint64(8 * h.act_adr)), (NX,))
+        x = f64_view(load_u64(da + O_ACT) + np.uint64(8 * h.act_adr), NX)
+        dx = f64_view(load_u64(da + O_ACTDOT) + np.uint64(8 * h.act_adr), NX)
         kernel(t, x, u, dx if mode == B.MODE_ACT_DOT else dx1, y, P)
         h.evaluations += 1
         force = y[0]
-        if carray(ptr_u8(load_u64(ma + O_EARLY) + np.uint64(i)), (1,))[0] != 0:
+        if u8_view(load_u64(ma + O_EARLY) + np.uint64(i), 1)[0] != 0:
             step = f64(ma + O_STEP)[0]
             deriv = dx if mode == B.MODE_ACT_DOT else dx1
             for k in range(NX):
@@ -226,7 +233,7 @@ def build_hdm_stage(layout: Layout, compiled, input_index: tuple[int, int, int])
             force = y[0]
         return force
 
-    @cfunc(_STAGE_SIG)
+    @cfunc(_STAGE_SIG, **options)
     def stage(m, d, blk, mode):
         h = header_at(blk)[0]
         if mode == B.MODE_ACT_DOT:
@@ -243,14 +250,14 @@ def build_hdm_stage(layout: Layout, compiled, input_index: tuple[int, int, int])
 
 def _compute_stage(params_dtype: np.dtype, body):
     """A stage that acts in compute mode only: ``body(m_addr, d_addr, header, params)`` writes the force."""
-    params_at = _record_pointer(params_dtype)
+    params_at = _record_view(params_dtype)
 
-    @cfunc(_STAGE_SIG)
+    @cfunc(_STAGE_SIG, **_NO_NRT)
     def stage(m, d, blk, mode):
         if mode != B.MODE_COMPUTE:
             return
         h = header_at(blk)[0]
-        body(address_of(m), address_of(d), h, carray(params_at(blk + np.uint64(HSIZE)), (1,))[0])
+        body(address_of(m), address_of(d), h, params_at(blk + np.uint64(HSIZE), 1)[0])
         h.evaluations += 1
 
     return stage
@@ -260,7 +267,7 @@ def build_rubber_stage(layout: Layout):
     """force = -(k L + c V) on each axis actuator of the instance."""
     _, _, O_LEN, O_VEL, O_FRC, _, _ = _data_offsets(layout)
 
-    @numba.njit
+    @numba.njit(inline="always", **_NO_NRT)
     def body(ma, da, h, p):
         for k in range(h.n_actuators):
             i = h.actuators[k]
@@ -275,11 +282,11 @@ def build_drive_stage(layout: Layout):
     O_XAXIS, O_GRAV = layout.data["xaxis"], layout.gravity
     XAXIS_STRIDE = 8 * layout.data_rows["xaxis"]
 
-    @numba.njit
+    @numba.njit(inline="always", **_NO_NRT)
     def body(ma, da, h, p):
         i, j = h.actuators[0], h.joint
-        g = carray(ptr_f64(ma + O_GRAV), (3,))
-        ax = carray(ptr_f64(load_u64(da + O_XAXIS) + np.uint64(XAXIS_STRIDE * j)), (3,))
+        g = f64_view(ma + O_GRAV, 3)
+        ax = f64_view(load_u64(da + O_XAXIS) + np.uint64(XAXIS_STRIDE * j), 3)
         element(da + O_FRC, i)[0] = _drive_force(
             f64(da + O_TIME)[0], element(da + O_LEN, i)[0], element(da + O_VEL, i)[0], element(da + O_CTRL, i)[0],
             p.amplitude, p.frequency, p.sign, p.servo, p.position, p.hold, p.mass,
@@ -291,7 +298,7 @@ def build_drive_stage(layout: Layout):
 def build_force_stage(layout: Layout):
     _, _, _, _, O_FRC, O_TIME, O_CTRL = _data_offsets(layout)
 
-    @numba.njit
+    @numba.njit(inline="always", **_NO_NRT)
     def body(ma, da, h, p):
         i = h.actuators[0]
         element(da + O_FRC, i)[0] = _source_force(f64(da + O_TIME)[0], element(da + O_CTRL, i)[0], p.amplitude,

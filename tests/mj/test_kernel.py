@@ -1,0 +1,127 @@
+"""The HDM plugin's form of the mount kernel: the rig's numbers bit for bit, cached, and safe to fall back.
+
+The reference is the rig's compiled kernel (``CompiledNetwork.njit().kernel``): another
+compilation of the same generated source, with the laws as separate functions and NRT on, which
+the rig tests check against closed forms and measured data. The plugin's form must give the same
+bits wherever the rig's gives a number.
+"""
+
+import logging
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from hdm_mj.mj.kernel import KERNEL_OPTIONS, plugin_kernel
+from hdm_mj.mount import load_model
+from hdm_mj.network import Capacitor, EffortSource, Inertia, Network, OneJunction, Resistor
+from tests.mj.conftest import DATA, ROOT
+
+LUMPED = os.path.join(DATA, "lumped_notes.toml")
+
+
+def probe_states(model, rng, n=300):
+    """States around the mount's rest at 800 N, and flows from rest to the turbulent range (the
+    track law's Colebrook branch), deflections across and beyond the tables."""
+    c = model.compiled
+    try:
+        rest = model.equilibrium(800.0)
+        x0, deflection = model.initial_state(rest), rest.deflection
+    except Exception:  # a lumped mount: no preload column, rest at zero
+        x0, deflection = np.zeros(c.n_states), 0.0
+    for k in range(n):
+        x = x0 * (1.0 + 0.5 * rng.standard_normal(x0.size)) + 1e-7 * rng.standard_normal(x0.size)
+        x[np.abs(x0) == 0] *= 10.0 ** rng.uniform(-3, 3)
+        u = model.inputs(v=rng.standard_normal() * 10.0 ** rng.uniform(-4, 0.5),
+                         x=deflection + 0.004 * rng.standard_normal(), preload=800.0)
+        yield x, np.ascontiguousarray(u, dtype=float)
+
+
+@pytest.mark.parametrize("spec", ["wang2005", "wang2005_free_decoupler", LUMPED])
+def test_the_plugin_kernel_gives_the_rig_kernels_bits(spec):
+    model = load_model(spec)
+    c = model.compiled
+    served = plugin_kernel(c)
+    assert served.fallback is None and served.options == KERNEL_OPTIONS
+    rig = c.njit().kernel
+    p = c.parameters
+    rng = np.random.default_rng(11)
+    for x, u in probe_states(model, rng):
+        want_dx, want_y = np.zeros(c.n_states), np.zeros(len(c.outputs))
+        got_dx, got_y = np.full(c.n_states, np.nan), np.full(len(c.outputs), np.nan)
+        rig(0.0, x, u, want_dx, want_y, p)
+        served.kernel(0.0, x, u, got_dx, got_y, p)
+        np.testing.assert_array_equal(got_dx, want_dx)
+        np.testing.assert_array_equal(got_y, want_y)
+
+
+def test_one_plugin_kernel_per_model():
+    c = load_model("wang2005").compiled
+    assert plugin_kernel(c) is plugin_kernel(c)
+
+
+def _small(law, resistance_law=None):
+    net = Network("small")
+    f = net.add(EffortSource("F", value=0.0))
+    j = net.add(OneJunction("v"))
+    m = net.add(Inertia("m", inertance=2.0))
+    k = net.add(Capacitor("k", law=law))
+    r = net.add(Resistor("r", resistance_law=resistance_law) if resistance_law else Resistor("r", resistance=3.0))
+    for a, b in [(f, j), (j, m), (j, k), (j, r)]:
+        net.bond(a, b)
+    return net.compile(outputs=["k.e", "r.e"])
+
+
+def spring_that_allocates(q):
+    work = np.zeros(2)
+    work[0] = 800.0 * q
+    return work[0]
+
+
+def spring(q):
+    return 800.0 * q
+
+
+def reciprocal_damper(v):
+    return 1.0 / v
+
+
+def test_a_division_by_zero_gives_inf_not_an_exception():
+    """A MuJoCo callback cannot raise: the non-finite value must reach the state (where the
+    divergence checks see it); the rig's kernel, called from Python, raises instead."""
+    c = _small(spring, reciprocal_damper)
+    served = plugin_kernel(c)
+    x, u = np.zeros(2), np.zeros(len(c.inputs))
+    dx, y = np.zeros(2), np.zeros(2)
+    served.kernel(0.0, x, u, dx, y, c.parameters)
+    assert not np.all(np.isfinite(dx)) and not np.all(np.isfinite(y))
+    with pytest.raises(ZeroDivisionError):
+        c.njit().kernel(0.0, x, u, dx, y, c.parameters)
+
+
+def test_a_law_that_allocates_falls_back_to_the_rig_kernel_with_a_warning(caplog):
+    c = _small(spring_that_allocates)
+    with caplog.at_level(logging.WARNING, logger="hdm_mj.mj"):
+        served = plugin_kernel(c)
+    assert served.kernel is c.njit().kernel and served.options == {} and "zeros" in served.fallback
+    assert "runs the rig's form of the kernel" in caplog.text and "small" in caplog.text
+    x, u, dx, y = np.full(2, 0.01), np.zeros(len(c.inputs)), np.zeros(2), np.zeros(2)  # k.q = 0.01 whichever state it is
+    served.kernel(0.0, x, u, dx, y, c.parameters)
+    assert y[0] == pytest.approx(800.0 * 0.01)
+
+
+def test_a_later_process_loads_the_plugin_kernel_from_the_cache(tmp_path):
+    """numba's own counters in a fresh process: the machine code comes from the cache entry the
+    first process wrote (no compilation), and the entry is not the rig kernel's."""
+    script = ("from hdm_mj.mount import load_model; from hdm_mj.mj.kernel import plugin_kernel\n"
+              "k = plugin_kernel(load_model('wang2005').compiled).kernel\n"
+              "print(sum(k.stats.cache_hits.values()), sum(k.stats.cache_misses.values()), k.__module__)\n")
+    env = {**os.environ, "HDM_MJ_CACHE_DIR": str(tmp_path)}
+    runs = [subprocess.run([sys.executable, "-c", script], cwd=ROOT, env=env, capture_output=True, text=True,
+                           check=True).stdout.split() for _ in range(2)]
+    assert runs[0][:2] == ["0", "1"]  # compiled and stored
+    assert runs[1][:2] == ["1", "0"]  # loaded
+    assert runs[0][2] == runs[1][2] and runs[0][2].startswith("hdm_mj_kernels_")
+    assert len(list((tmp_path / "kernels").glob("hdm_mj_kernels_*.py"))) == 2  # the rig's entry and the plugin's
