@@ -125,3 +125,36 @@ def test_a_later_process_loads_the_plugin_kernel_from_the_cache(tmp_path):
     assert runs[1][:2] == ["1", "0"]  # loaded
     assert runs[0][2] == runs[1][2] and runs[0][2].startswith("hdm_mj_kernels_")
     assert len(list((tmp_path / "kernels").glob("hdm_mj_kernels_*.py"))) == 2  # the rig's entry and the plugin's
+
+
+def test_views_on_raw_addresses_read_and_write_the_memory_without_nrt():
+    """The callbacks' only way to memory (MuJoCo's arrays, the blocks): compiled without NRT, a
+    view must alias the buffer (reads and writes land there) with the dtype and length asked."""
+    import numba
+
+    from hdm_mj.mj import blocks as B
+    from hdm_mj.mj.layout import f64_view, view_of
+
+    header_view = view_of(numba.from_dtype(B.HEADER))
+
+    @numba.njit(_nrt=False)
+    def touch(addr, n, header):
+        v = f64_view(addr, n)
+        total = 0.0
+        for k in range(n):
+            total += v[k]
+            v[k] = 2.0 * v[k]
+        h = header_view(header, 1)[0]
+        h.evaluations += 1
+        return total, v.shape[0], h.n_states
+
+    buffer = np.arange(5.0)
+    blk = B.allocate_block(B.HDM_PARAMS, 4)
+    try:
+        blk.header["n_states"] = 19
+        total, n, states = touch(np.uint64(buffer.ctypes.data), 5, np.uint64(blk.address))
+        assert (total, n, states) == (10.0, 5, 19)
+        np.testing.assert_array_equal(buffer, 2.0 * np.arange(5.0))
+        assert int(blk.header["evaluations"]) == 1
+    finally:
+        B.free_block(blk.address)
