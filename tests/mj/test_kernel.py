@@ -57,9 +57,19 @@ def test_the_plugin_kernel_gives_the_rig_kernels_bits(spec):
         np.testing.assert_array_equal(got_y, want_y)
 
 
-def test_one_plugin_kernel_per_model():
+def test_one_plugin_kernel_per_model_and_the_stage_calls_the_compiled_signature():
+    """A stage calling the kernel with other argument types would compile it again on every
+    process start (seconds): after a scene is loaded and stepped the kernel has the one overload."""
+    import mujoco
+
+    from hdm_mj.mj import load_scene
+    from tests.mj.conftest import SCENES
+
     c = load_model("wang2005").compiled
     assert plugin_kernel(c) is plugin_kernel(c)
+    s = load_scene(os.path.join(SCENES, "quarter_powertrain.xml"))
+    mujoco.mj_step(s.model, s.data)
+    assert len(plugin_kernel(c).kernel.overloads) == 1
 
 
 def _small(law, resistance_law=None):
