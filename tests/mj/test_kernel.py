@@ -168,3 +168,39 @@ def test_views_on_raw_addresses_read_and_write_the_memory_without_nrt():
         assert int(blk.header["evaluations"]) == 1
     finally:
         B.free_block(blk.address)
+
+
+def test_a_scene_on_the_fallback_kernel_runs_the_same_bits(tmp_path, monkeypatch, caplog):
+    """End to end through the stage compiled with NRT around the rig's kernel: a copy of the
+    default mount, whose plugin-form kernel is made to fail compiling, steps the quarter scene
+    exactly as the bundled mount on the plugin's form does."""
+    import shutil
+
+    import mujoco
+    import numba
+
+    from hdm_mj.mj import kernel as K
+    from hdm_mj.mj import load_scene
+    from tests.mj.conftest import SCENES
+
+    mount = tmp_path / "copy_of_wang2005.toml"
+    shutil.copy(os.path.join(ROOT, "hdm_mj", "mount", "data", "wang2005.toml"), mount)
+    text = open(os.path.join(SCENES, "quarter_powertrain.xml")).read()
+    text = text.replace("../mjcf/", os.path.join(ROOT, "mjcf") + "/").replace('value="wang2005"', f'value="{mount}"')
+    (tmp_path / "quarter.xml").write_text(text)
+
+    def refused(t, x, u, dx, y, p):
+        return np.zeros(2)[0]  # needs NRT: cannot compile under KERNEL_OPTIONS
+
+    monkeypatch.setattr(K, "_BUILT", {})
+    monkeypatch.setattr(K, "_cached", lambda compiled: numba.njit(**K.KERNEL_OPTIONS)(refused))
+    with caplog.at_level(logging.WARNING, logger="hdm_mj.mj"):
+        fallback = load_scene(tmp_path / "quarter.xml", excitation="road")
+    assert "runs the rig's form of the kernel" in caplog.text
+    monkeypatch.undo()
+    plugin = load_scene(os.path.join(SCENES, "quarter_powertrain.xml"), excitation="road")
+    for _ in range(400):
+        mujoco.mj_step(fallback.model, fallback.data)
+        mujoco.mj_step(plugin.model, plugin.data)
+    np.testing.assert_array_equal(fallback.data.qpos, plugin.data.qpos)
+    np.testing.assert_array_equal(fallback.data.act, plugin.data.act)
