@@ -283,6 +283,9 @@ def masses(repeats: int) -> None:
     floor = extra_per_mount(rows["floor19"], N_MASSES)
     print(f"  wang2005 kernel per evaluation: {cost['rig']:.0f} ns in the rig's form, {cost['plugin']:.0f} ns in the "
           f"plugin's; floor + 4 evaluations = {floor + 4e-3 * cost['plugin']:.3f} us per mount-step")
+    base = statistics.median(times["native"]) / N_MASSES * 1e6
+    print(f"  the ratio target 1.3 allows {0.3 * base:.3f} us per mount-step over the native {base:.3f} us per "
+          f"mass-step; MuJoCo's floor for 19 act states alone takes {floor:.3f} us of it")
 
 
 def main():
