@@ -10,11 +10,14 @@ numba kernel):
 - **rig**: ``hdm_mj.rig.sweep`` on one core (median of runs interleaved with the baseline), at the
   loosest of its tolerances that keeps |K*| within 1e-6 of the reference;
 - **LSODA**, the baseline: scipy's LSODA from the rig's start (``--from-rest``: the paper's, the
-  preload equilibrium with the fluid at rest; see :data:`FROM_REST`), period after period until K* settles by the same criterion as the rig's (change between
-  periods, scaled by the observed contraction, below a quarter of 1e-6), at the loosest of its
-  tolerances that keeps |K*| within 1e-6;
+  preload equilibrium with the fluid at rest; see :data:`FROM_REST`), period after period until K*
+  settles by the same criterion as the rig's (change between periods, scaled by the observed
+  contraction, below a quarter of 1e-6), at the FASTEST of its tolerances that keeps |K*| within
+  1e-6 (all are run: LSODA is not monotonic in its tolerance across the laws' kinks);
 - **DOP853** at rtol 1e-11, the reference: Newton shooting on the period map (Jacobian by finite
-  differences of whole periods) from the rig's final state until the orbit is periodic to 1e-12.
+  differences of whole periods) from the rig's final state until the orbit is periodic to 1e-12;
+  where LSODA settled on another member of a history-dependent family of steady states (residual
+  air), its case is checked against the reference shot from LSODA's own final state.
 Both rig and LSODA must be within 1e-6 in |K*| of the reference.
 
 Also printed: the rig's nanoseconds per case-step against the scalar floor counted from the
@@ -129,11 +132,12 @@ def settled_period(model, batch, r, c, samples=64):
 
 def lsoda_case(model, f, X, rtol, orbit, start=None, *, max_periods=4000):
     """LSODA from ``start`` (default: the preload equilibrium at rest), period by period until K*
-    settles; returns (K*, periods), K* NaN when the case spent its CPU budget :data:`LSODA_BUDGET_S`."""
+    settles; returns (K*, periods, state at the end: a period boundary), K* NaN when the case spent
+    its CPU budget :data:`LSODA_BUDGET_S`."""
     try:
         return _lsoda_case(model, f, X, rtol, orbit, start, max_periods)
     except OverBudget:
-        return complex(np.nan, np.nan), -1
+        return complex(np.nan, np.nan), -1, None
 
 
 def _lsoda_case(model, f, X, rtol, orbit, start, max_periods):
@@ -155,10 +159,10 @@ def _lsoda_case(model, f, X, rtol, orbit, start, max_periods):
             change = abs(K - K_prev) / abs(K)
             q = max(change / d_prev if w >= 2 and d_prev > 0 else decay, CONTRACTION_FLOOR)
             if q < 1 and change * q / (1 - q) <= SETTLE_SHARE * TARGET_ERROR:
-                return K, w + 1
+                return K, w + 1, z[:-2]
             d_prev = change
         K_prev = K
-    return K, max_periods
+    return K, max_periods, z[:-2]
 
 
 def _period(rhs, z, T, atol):
@@ -387,6 +391,18 @@ def settled_orbits(model, res, rtol):
     return batch, engine_for(model).run(batch)
 
 
+def own_orbit_references(model, res, ref, K, ends, orbits):
+    """The reference of each case, or, where LSODA's K* misses the rig's orbit's reference but
+    LSODA settled, the DOP853 reference of the orbit LSODA settled on: with the residual air of
+    the cavitation model the periodic steady state depends on the start (see :data:`FROM_REST`),
+    and the accuracy of a solver is judged on the orbit it computed."""
+    own = ref.copy()
+    miss = np.isfinite(K) & np.isfinite(ref) & (np.abs(np.abs(K) - np.abs(ref)) > TARGET_ERROR * np.abs(ref))
+    for i in np.flatnonzero(miss):
+        own[i] = dop853_reference(model, res.freq_hz[i], res.amp_m[i], ends[i], orbits[i])[0]
+    return own
+
+
 def abs_error(K, ref):
     """Largest relative error of |K*| over the cases with a reference (NaN K* counts as infinite)."""
     has = np.isfinite(ref)
@@ -395,7 +411,7 @@ def abs_error(K, ref):
 
 
 def bench_mount(name, model, freqs, costs):
-    """Both solvers at the loosest of their tolerances that keeps |K*| within the target of the
+    """The rig at the loosest of its tolerances, LSODA at the fastest of its, that keep |K*| within the target of the
     reference, then timed with the rig's runs interleaved between chunks of the baseline."""
     amps = np.array([0.1e-3, 1e-3])
     tight, _, _ = time_rig(model, freqs, amps, 0.1 * TARGET_ERROR)
@@ -410,26 +426,32 @@ def bench_mount(name, model, freqs, costs):
             break
     rig_whole, rig_engine = [], []
     start_batch = harmonic_batch(model, res.freq_hz, res.amp_m, res.preload_n, rtol=rtol)
+    runs = []
     for lrtol in LSODA_RTOLS:
-        lsoda_t, lsoda_K, periods = [], [], []
+        lsoda_t, lsoda_K, periods, ends = [], [], [], []
         for i, (f, a) in enumerate(zip(res.freq_hz, res.amp_m)):
             if i % 16 == 0:
                 _, w, e = time_rig(model, freqs, amps, rtol)
                 rig_whole += w
                 rig_engine += e
             t0 = time.process_time()
-            K, p = lsoda_case(model, f, a, lrtol, orbits[i], None if FROM_REST else start_batch.x0[i])
+            K, p, z_end = lsoda_case(model, f, a, lrtol, orbits[i], None if FROM_REST else start_batch.x0[i])
+            ends.append(z_end)
             lsoda_t.append(time.process_time() - t0)
             lsoda_K.append(K)
             periods.append(p)
         finished = np.isfinite(np.array(lsoda_K))
-        err_lsoda = abs_error(np.where(finished, np.array(lsoda_K), ref), ref)  # over the finished cases
-        # a tolerance whose finished cases miss the target is not the comparison the target asks
-        # for, even when some cases spent their budget (a tighter one only takes longer, so the
-        # ratio at the first tolerance that meets it stays a lower bound)
-        if err_lsoda <= TARGET_ERROR:
-            break
-    t_rig, t_engine, t_lsoda = float(np.median(rig_whole)), float(np.median(rig_engine)), float(np.sum(lsoda_t))
+        own = own_orbit_references(model, res, ref, np.array(lsoda_K), ends, orbits)
+        err = abs_error(np.where(finished, np.array(lsoda_K), own), own)  # over the finished cases
+        runs.append((lrtol, float(np.sum(lsoda_t)), err, finished, periods, own))
+        print(f"  (LSODA rtol {lrtol:g}: {np.sum(lsoda_t):.1f} s CPU, max error {err:.2e}, "
+              f"{int((~finished).sum())} cases at the budget)", flush=True)
+    # the baseline at its best: the fastest of the tolerances whose finished cases meet the target
+    # (LSODA is not monotonic in its tolerance here: across the kinks of the cavitation and friction
+    # laws a loose one can take longer than a tight one); if none meets it, the tightest, flagged
+    good = [r for r in runs if r[2] <= TARGET_ERROR]
+    lrtol, t_lsoda, err_lsoda, finished, periods, own = min(good, key=lambda r: r[1]) if good else runs[-1]
+    t_rig, t_engine = float(np.median(rig_whole)), float(np.median(rig_engine))
     steps = res.info["steps"]
     ns_step = t_engine / steps * 1e9
     floor, ops, calls = floor_ns(model, settled_orbits(model, res, rtol), costs)
@@ -446,7 +468,8 @@ def bench_mount(name, model, freqs, costs):
     print(f"  speed ratio (CPU time)                : {bound}{t_lsoda / t_rig:7.0f} x{met}")
     print(f"  max |K*| error vs DOP853 {REFERENCE_RTOL:g}     : rig {err_rig:.2e}, LSODA {err_lsoda:.2e} (finished "
           f"cases) (target <= {TARGET_ERROR:g}); {int((~np.isfinite(ref)).sum())} cases without a reference "
-          f"(DOP853 over its {REFERENCE_BUDGET_S:g} s budget), not checked")
+          f"(DOP853 over its {REFERENCE_BUDGET_S:g} s budget), not checked; {int(np.sum(own != ref))} LSODA cases "
+          f"checked against the reference of the orbit they settled on (history-dependent steady state)")
     print(f"  ns per case-step (engine)             : {ns_step:9.0f}; scalar floor {floor:.0f} ns ({ops:.0f} operations; "
           f"per evaluation {', '.join(f'{k} {v:.1f}' for k, v in sorted(calls.items())) or 'no costly calls'}); "
           f"ratio {ns_step / floor:.2f} (target <= 2)")
