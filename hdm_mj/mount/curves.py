@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 import numpy as np
-from scipy.interpolate import PchipInterpolator
 
 from ..network.laws import ScalarLaw, table_interval
+from .fitted import fitted
 
 __all__ = ["MonotoneCurve", "pchip_value", "pchip_slope"]
 
@@ -42,6 +42,9 @@ class MonotoneCurve:
     ``law`` and ``slope`` are :class:`~hdm_mj.network.ScalarLaw` objects (scalars, arrays, numba
     kernels) on :func:`pchip_value` and :func:`pchip_slope`. Beyond the table the curve continues
     with its end slopes; callers that must not extrapolate check ``contains``.
+
+    The coefficients are scipy's (``PchipInterpolator``), set up once per table and kept in the
+    cache across processes (:mod:`~hdm_mj.mount.fitted`); :meth:`integral` integrates them itself.
     """
 
     def __init__(self, x, y, *, name: str = "curve"):
@@ -54,10 +57,16 @@ class MonotoneCurve:
         if np.any(np.diff(x) <= 0):
             raise ValueError(f"{name}: abscissae must increase strictly")
         self.x, self.y, self.name = x, y, name
-        self._pchip = PchipInterpolator(x, y, extrapolate=True)  # built once: integral() is called in loops
-        dp = self._pchip.derivative()
-        ends = {"slope_first": float(dp(x[0])), "slope_last": float(dp(x[-1]))}
-        shape = {"knots": x, "coefficients": self._pchip.c}
+        fit = fitted("pchip", {"x": x, "y": y}, lambda: _pchip_coefficients(x, y))
+        c = fit["coefficients"]
+        ends = {"slope_first": float(fit["slope_first"]), "slope_last": float(fit["slope_last"])}
+        shape = {"knots": x, "coefficients": c}
+        # antiderivative of each interval's cubic and its cumulative integral at the knots, once:
+        # integral() is called inside root searches
+        self._antiderivative = c / np.array([4.0, 3.0, 2.0, 1.0])[:, None]
+        h = np.diff(x)
+        self._cumulative = np.concatenate([[0.0], np.cumsum(self._primitive(np.arange(h.size), h))])
+        self._ends = ends
         self.law = ScalarLaw(pchip_value, name=_law_name(name),
                              constants={**shape, "y_first": float(y[0]), "y_last": float(y[-1]), **ends})
         self.slope = ScalarLaw(pchip_slope, name=_law_name(name) + "_slope", constants={**shape, **ends})
@@ -71,8 +80,35 @@ class MonotoneCurve:
         return bool(np.all((q >= self.x[0]) & (q <= self.x[-1])))
 
     def integral(self, a: float, b: float) -> float:
-        """Integral of the curve from a to b (inside the table)."""
-        return float(self._pchip.integrate(a, b))
+        """Integral of the curve from a to b (exact for the piecewise cubic; beyond the table, of
+        its straight continuation, as :attr:`law` evaluates it there)."""
+        return self._integral_to(float(b)) - self._integral_to(float(a))
+
+    def _primitive(self, i, d):
+        """Integral of interval i's cubic from its left knot over d."""
+        c = self._antiderivative
+        return (((c[0, i] * d + c[1, i]) * d + c[2, i]) * d + c[3, i]) * d
+
+    def _integral_to(self, q: float) -> float:
+        """Integral of the curve from its first knot to q."""
+        x = self.x
+        if q < x[0]:
+            d = q - x[0]
+            return float(self.y[0] * d + 0.5 * self._ends["slope_first"] * d * d)
+        if q > x[-1]:
+            d = q - x[-1]
+            return float(self._cumulative[-1] + self.y[-1] * d + 0.5 * self._ends["slope_last"] * d * d)
+        i = int(np.clip(np.searchsorted(x, q) - 1, 0, x.size - 2))
+        return float(self._cumulative[i] + self._primitive(i, q - x[i]))
+
+
+def _pchip_coefficients(x: np.ndarray, y: np.ndarray) -> dict[str, object]:
+    """scipy's PCHIP of the table: coefficients (its ``PPoly.c`` layout) and the end slopes."""
+    from scipy.interpolate import PchipInterpolator
+
+    pchip = PchipInterpolator(x, y, extrapolate=True)
+    slope = pchip.derivative()
+    return {"coefficients": pchip.c, "slope_first": float(slope(x[0])), "slope_last": float(slope(x[-1]))}
 
 
 def _law_name(name: str) -> str:

@@ -18,8 +18,6 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from scipy.optimize import brentq
-
 from ..units import ParameterError, in_unit
 
 __all__ = ["Equilibrium", "RestLaws", "rest", "equilibrium", "rest_deflection"]
@@ -61,6 +59,8 @@ def rest(laws: RestLaws, deflection: float, preload: float) -> Equilibrium:
         c1, c2 = laws.compliances
         p = vol / (c1 + c2)
         return Equilibrium(preload, deflection, c1 * p, c2 * p, p)
+    from scipy.optimize import brentq  # imported here: a start that needs no root search does not load scipy
+
     lo, hi = (0.0, vol) if vol > 0 else (vol, 0.0)
 
     def unbalance(q):
@@ -96,6 +96,8 @@ def equilibrium(laws: RestLaws, preload: float, *, name: str = "mount") -> Equil
         d_hi = 1e-6
         while residual(d_hi) < 0:
             d_hi *= 2.0
+    from scipy.optimize import brentq
+
     d = brentq(residual, 0.0, d_hi, xtol=1e-18, rtol=1e-15)
     return rest(laws, d, preload)
 

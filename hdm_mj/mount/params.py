@@ -47,6 +47,7 @@ from .curves import MonotoneCurve
 from .equilibrium import RestLaws, rest_deflection
 from .cavitation import Cavitation
 from .decoupler import FreeDecoupler
+from .fitted import fitted, persistent
 from .fluid import CELSIUS_ZERO, GLYCOL_WATER_50, Fluid, FluidTable
 from .reader import Section, read_toml_file, read_toml_text, suggest
 from .rubber import MaxwellFit, fit_maxwell
@@ -202,7 +203,13 @@ def bundled_mounts() -> list[str]:
 
 def load_mount(spec: str | Path, *, temperature: float | None = None) -> MountParams | RubberMount:
     """Load a bundled parameter set by name, or a TOML file by path (``temperature`` in K, see
-    :func:`parse_mount`)."""
+    :func:`parse_mount`). The laws' fitted quantities are kept in the cache across processes
+    (:mod:`~hdm_mj.mount.fitted`): a later load of the same file computes none of them."""
+    with persistent():
+        return _load_mount(spec, temperature)
+
+
+def _load_mount(spec, temperature):
     if isinstance(spec, bool) or not isinstance(spec, (str, os.PathLike)):
         raise ParameterError(f"mount = {spec!r}: expected a bundled parameter set's name or a TOML path "
                              f"(bundled: {', '.join(bundled_mounts())})")
@@ -526,6 +533,18 @@ def _rubber_dynamic(sec: Section, static: MonotoneCurve, rest) -> tuple[MaxwellF
                                                                  "preload": pre}
 
 
+def _table_rest_deflection(static: MonotoneCurve, piston: MonotoneCurve, upper: UpperChamberTable,
+                           lower: LowerChamber, preload: float) -> float:
+    """The rest deflection under ``preload`` (nested root searches: a fitted quantity of the file)."""
+    inputs = {"static_x": static.x, "static_y": static.y, "piston_x": piston.x, "piston_y": piston.y,
+              "upper_preload": upper.preload, "upper_added": upper.added, "upper_added_contact": upper.added_contact,
+              "upper_removed": upper.removed, "upper_contact_volume": upper.contact_volume,
+              "lower": [lower.stiffness, lower.contact_volume_track, lower.contact_volume_body,
+                        lower.contact_stiffness, lower.contact_width], "preload": float(preload)}
+    laws = _identified_rest_laws(static, piston, upper, lower)
+    return float(fitted("rest_deflection", inputs, lambda: {"deflection": rest_deflection(laws, preload)})["deflection"])
+
+
 def _parse_identified(data, where, default_name, temperature=None) -> IdentifiedMount:
     S = IDENTIFIED_SECTIONS
     top, name, desc = _top_level(data, where, default_name, S)
@@ -545,8 +564,7 @@ def _parse_identified(data, where, default_name, temperature=None) -> Identified
     dyn = rubber.section("dynamic", S["rubber.dynamic"])
     maxwell = table = None
     if dyn is not None:
-        laws = _identified_rest_laws(static, piston, upper, lower)
-        maxwell, table = _rubber_dynamic(dyn, static, lambda P: rest_deflection(laws, P))
+        maxwell, table = _rubber_dynamic(dyn, static, lambda P: _table_rest_deflection(static, piston, upper, lower, P))
     leak = top.section("leakage", S["leakage"])
     return IdentifiedMount(
         name=name, description=desc, source=where, static_curve=static, piston_curve=piston, upper=upper,

@@ -8,7 +8,8 @@ c_i, relaxation time tau_i = c_i / k_i). Its complex stiffness about a static st
 
 which with k_i >= 0 is passive at every frequency, and handles any excitation, not only a sine.
 The fit fixes the tau_i on a log grid over the table's band and solves a non-negative least-squares
-problem for the k_i on the relative errors of the real and imaginary parts.
+problem for the k_i on the relative errors of the real and imaginary parts (kept in the cache
+across processes by its inputs, :mod:`~hdm_mj.mount.fitted`).
 """
 
 from __future__ import annotations
@@ -16,7 +17,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import nnls
+
+from .fitted import fitted
 
 __all__ = ["MaxwellFit", "fit_maxwell", "maxwell_complex_stiffness"]
 
@@ -49,9 +51,20 @@ def maxwell_complex_stiffness(freq_hz, k0, k, tau):
 def fit_maxwell(freq_hz, k_abs, loss_deg, static_stiffness: float, *, branches: int = 5) -> MaxwellFit:
     """Fit ``branches`` Maxwell branches to a dynamic-stiffness / loss-angle table (SI stiffness)."""
     f = np.asarray(freq_hz, dtype=float)
-    target = np.asarray(k_abs, dtype=float) * np.exp(1j * np.radians(np.asarray(loss_deg, dtype=float)))
+    k_abs, loss_deg = np.asarray(k_abs, dtype=float), np.asarray(loss_deg, dtype=float)
+    target = k_abs * np.exp(1j * np.radians(loss_deg))
     if np.any(target.real <= 0) or branches < 1:
         raise ValueError("fit_maxwell: table must have positive storage stiffness and branches >= 1")
+    inputs = {"freq": f, "k_abs": k_abs, "loss_deg": loss_deg, "static": float(static_stiffness),
+              "branches": int(branches)}
+    v = fitted("maxwell", inputs, lambda: _fit_maxwell(f, target, loss_deg, float(static_stiffness), int(branches)))
+    return MaxwellFit(v["stiffness"], v["damping"], float(static_stiffness), float(v["max_rel_error_abs"]),
+                      float(v["max_error_loss_deg"]), float(v["rms_rel_error"]))
+
+
+def _fit_maxwell(f, target, loss_deg, static_stiffness: float, branches: int) -> dict[str, object]:
+    from scipy.optimize import nnls
+
     f_lo, f_hi = f.min() / 3.0, f.max() * 3.0
     tau = 1.0 / (2 * np.pi * np.geomspace(f_lo, f_hi, branches))
     w = 2 * np.pi * f[:, None]
@@ -65,6 +78,7 @@ def fit_maxwell(freq_hz, k_abs, loss_deg, static_stiffness: float, *, branches: 
     k, tau = k[keep], tau[keep]
     model = maxwell_complex_stiffness(f, static_stiffness, k, tau)
     rel = np.abs(np.abs(model) - np.abs(target)) / np.abs(target)
-    dloss = np.abs(np.degrees(np.angle(model)) - np.asarray(loss_deg))
+    dloss = np.abs(np.degrees(np.angle(model)) - loss_deg)
     rms = float(np.sqrt(np.mean(np.abs(model - target) ** 2 / np.abs(target) ** 2)))
-    return MaxwellFit(k, k * tau, float(static_stiffness), float(rel.max()), float(dloss.max()), rms)
+    return {"stiffness": k, "damping": k * tau, "max_rel_error_abs": float(rel.max()),
+            "max_error_loss_deg": float(dloss.max()), "rms_rel_error": rms}

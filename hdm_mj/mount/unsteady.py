@@ -42,8 +42,8 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
-from scipy.optimize import nnls
-from scipy.special import jve
+
+from .fitted import fitted
 
 __all__ = ["womersley_number", "womersley_impedance", "UnsteadyFrictionFit", "unsteady_friction_fit",
            "TrackBranches", "track_branches"]
@@ -60,6 +60,8 @@ def womersley_number(freq_hz, radius: float, kinematic_viscosity: float):
 def _z_exact(omega_star):
     """Dimensionless exact impedance z(j Omega), Omega = w a^2 / nu (``jve``: no overflow at high Wo)."""
     om = np.asarray(omega_star, float)
+    from scipy.special import jve
+
     b = (1j) ** 1.5 * np.sqrt(om)
     return 1j * om / (1.0 - 2.0 * jve(1, b) / (b * jve(0, b)))
 
@@ -85,7 +87,16 @@ class UnsteadyFrictionFit:
 
 @lru_cache(maxsize=1)
 def unsteady_friction_fit() -> UnsteadyFrictionFit:
-    """The branch fit (computed once): non-negative least squares on relative errors."""
+    """The branch fit (computed once, and kept in the cache across processes:
+    :mod:`~hdm_mj.mount.fitted`): non-negative least squares on relative errors."""
+    v = fitted("unsteady_friction", {"rates": BRANCH_RATES, "band": np.asarray(FIT_WOMERSLEY, float)}, _fit_branches,
+               always=True)
+    return UnsteadyFrictionFit(v["m"], v["n"])
+
+
+def _fit_branches() -> dict[str, np.ndarray]:
+    from scipy.optimize import nnls
+
     wo = np.geomspace(*FIT_WOMERSLEY, 400)
     om = wo**2
     z = _z_exact(om)
@@ -96,7 +107,7 @@ def unsteady_friction_fit() -> UnsteadyFrictionFit:
     A = np.vstack([basis.real * w[:, None], basis.imag * w[:, None]])
     m, _ = nnls(A, np.concatenate([resid.real * w, resid.imag * w]), maxiter=10_000)
     keep = m > 0
-    return UnsteadyFrictionFit(m[keep], BRANCH_RATES[keep].copy())
+    return {"m": m[keep], "n": BRANCH_RATES[keep].copy()}
 
 
 @dataclass(frozen=True)

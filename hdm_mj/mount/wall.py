@@ -30,8 +30,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq
 
+from .fitted import fitted
 from .rubber import MaxwellFit
 
 __all__ = ["WallFit", "fit_wall"]
@@ -86,7 +86,18 @@ def fit_wall(rubber: MaxwellFit, band_hz: tuple[float, float], reference_stiffne
     > 0. Where the compound relaxes so strongly that the ``stiffest`` stage would lose it, the
     branches are scaled down to take MAX_RELAXATION of that stage's compliance (``scale`` < 1,
     ``capped``): the wall is then less lossy than the compound. The bundled mounts are not capped.
+    The result is kept in the cache across processes by its inputs (:mod:`~hdm_mj.mount.fitted`).
     """
+    inputs = {"stiffness": rubber.stiffness, "damping": rubber.damping, "static": rubber.static_stiffness,
+              "band": np.asarray(band_hz, float), "reference": float(reference_stiffness), "stiffest": float(stiffest)}
+    v = fitted("wall", inputs, lambda: _fit_wall(rubber, band_hz, reference_stiffness, stiffest))
+    return WallFit(v["fraction"], v["retardation"], float(v["max_rel_error"]), float(v["reference_stiffness"]),
+                   float(v["scale"]))
+
+
+def _fit_wall(rubber: MaxwellFit, band_hz, reference_stiffness: float, stiffest: float) -> dict[str, object]:
+    from scipy.optimize import brentq
+
     kappa = rubber.stiffness / rubber.static_stiffness
     tau = rubber.tau
     order = np.argsort(-tau)  # slowest first: poles -1/tau from 0 outwards
@@ -114,4 +125,5 @@ def fit_wall(rubber: MaxwellFit, band_hz: tuple[float, float], reference_stiffne
     if stiffest > 0 and reference_stiffness > 0:
         share = phi.sum() / reference_stiffness * stiffest
         scale = min(1.0, MAX_RELAXATION / share)
-    return WallFit(phi, theta, err, float(reference_stiffness), scale)
+    return {"fraction": phi, "retardation": theta, "max_rel_error": err,
+            "reference_stiffness": float(reference_stiffness), "scale": scale}

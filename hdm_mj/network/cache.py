@@ -12,6 +12,12 @@ written as literals, the header naming each law function) and the contents of th
 the law functions and their helpers live in, so editing a law's module makes a new entry. numba
 adds its own checks (its version, the CPU, the Python version) in its index files.
 
+Beside the kernel modules the same directory holds two more kinds of entry, under the same rules:
+``fits/`` the fitted quantities of laws (arrays, :func:`load_arrays` / :func:`store_arrays`, used by
+:mod:`hdm_mj.mount.fitted`) and ``aot/`` ahead-of-time compiled extensions
+(:mod:`hdm_mj.network.aot`). Each entry records the key it was written for and a SHA-256 of its
+content; an entry that does not match either is removed and computed again, never used.
+
 Location: ``$HDM_MJ_CACHE_DIR/kernels`` when that variable is set (``none`` or an empty value turns
 the cache off), otherwise the user cache directory of the platform (``~/.cache/hdm-mj/kernels`` on
 Linux, from ``platformdirs``). :func:`clear_cache` (``hdm-mj cache clear``) empties it; entries are
@@ -33,6 +39,7 @@ import functools
 import hashlib
 import importlib.util
 import inspect
+import logging
 import os
 import sys
 import tempfile
@@ -43,14 +50,20 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
 __all__ = ["CACHE_ENV", "cache_dir", "cached_module", "entry_key", "load_entry", "source_files", "clear_cache",
-           "cache_info", "CacheInfo", "ENTRY_PREFIX", "tolerate_damage"]
+           "cache_info", "CacheInfo", "ENTRY_PREFIX", "tolerate_damage", "FITS_DIR", "AOT_DIR", "load_arrays",
+           "store_arrays", "package_stamp", "write_atomically"]
 
 CACHE_ENV = "HDM_MJ_CACHE_DIR"
 ENTRY_PREFIX = "hdm_mj_kernels_"
 #: bump when the layout of an entry changes in a way its text does not show
 FORMAT = "1"
+#: subdirectories of the cache directory: fitted quantities of laws, ahead-of-time extensions
+FITS_DIR, AOT_DIR = "fits", "aot"
 _LOCK = threading.Lock()
+log = logging.getLogger(__name__)
 
 
 def cache_dir() -> Path | None:
@@ -145,11 +158,94 @@ def load_entry(text: str, key: str, directory: Path) -> types.ModuleType:
         return module
 
 
-def _write_atomically(path: Path, text: str) -> None:
+def package_stamp(name: str) -> str:
+    """What identifies the installed version of package ``name``, found without importing it: the
+    SHA-256 of its version module (``version.py`` or ``_version.py``, which hold the full version
+    and build), ``absent`` when it is not installed. importlib.metadata would cost 60 ms."""
+    spec = importlib.util.find_spec(name)
+    if spec is None or not spec.submodule_search_locations:
+        return f"{name} absent"
+    root = Path(next(iter(spec.submodule_search_locations)))
+    for candidate in ("version.py", "_version.py", "__init__.py"):
+        path = root / candidate
+        if path.is_file():
+            return f"{name} {hashlib.sha256(path.read_bytes()).hexdigest()}"
+    return f"{name} at {root}"
+
+
+def _array_digest(arrays: dict) -> str:
+    h = hashlib.sha256()
+    for name in sorted(arrays):
+        a = np.ascontiguousarray(arrays[name])
+        h.update(f"{name} {a.dtype.str} {a.shape}\n".encode())
+        h.update(a.tobytes())
+    return h.hexdigest()
+
+
+def load_arrays(path: Path, key: str) -> dict[str, np.ndarray] | None:
+    """The arrays :func:`store_arrays` wrote to ``path`` for ``key``; None when there is no such
+    entry. A file that cannot be read, was written for another key or whose content does not match
+    its digest is removed (and None returned): the caller computes the values again."""
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            data = {k: z[k] for k in z.files}
+    except FileNotFoundError:
+        return None
+    except Exception as exc:  # a damaged zip raises many types
+        log.debug("cache entry %s unreadable (%s: %s): removed", path, type(exc).__name__, exc)
+        path.unlink(missing_ok=True)
+        return None
+    stored_key, digest = data.pop("__key__", None), data.pop("__digest__", None)
+    if stored_key is None or digest is None or str(stored_key) != key or str(digest) != _array_digest(data):
+        log.debug("cache entry %s is not the entry of its key: removed", path)
+        path.unlink(missing_ok=True)
+        return None
+    return data
+
+
+def store_arrays(path: Path, key: str, arrays: dict[str, np.ndarray]) -> None:
+    """Write ``arrays`` as the entry of ``key`` (atomically: a reader sees the old file, none, or
+    the whole new one). Raises OSError when the directory cannot be written."""
+    path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            np.savez(fh, __key__=np.array(key), __digest__=np.array(_array_digest(arrays)), **arrays)
+            fh.flush()
+            os.fsync(fh.fileno())
+        _share(tmp)
+        os.replace(tmp, path)  # two writers of one key write the same values: either file is right
+        tmp = None
+    finally:
+        if tmp is not None:
+            os.unlink(tmp)
+
+
+def _share(path) -> None:
     umask = os.umask(0)
     os.umask(umask)
-    os.chmod(tmp, 0o644 & ~umask)  # mkstemp makes 0600: a cache shared by a team or CI must be readable
+    os.chmod(path, 0o644 & ~umask)  # mkstemp makes 0600: a cache shared by a team or CI must be readable
+
+
+def write_atomically(path: Path, data: bytes) -> None:
+    """Put ``data`` at ``path`` through a temporary file in its directory (readers never see a part)."""
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
+            fh.flush()
+            os.fsync(fh.fileno())
+        _share(tmp)
+        os.replace(tmp, path)
+        tmp = None
+    finally:
+        if tmp is not None:
+            os.unlink(tmp)
+
+
+def _write_atomically(path: Path, text: str) -> None:
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=".tmp")
+    _share(tmp)
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as fh:  # Python reads the module as UTF-8
             fh.write(text)
@@ -230,18 +326,21 @@ def _remove_numba_files(function_cache) -> int:
 
 @dataclass(frozen=True)
 class CacheInfo:
-    """Where the cache is, how many models it holds and their size on disk."""
+    """Where the cache is, how many models, fitted law quantities and ahead-of-time extensions it
+    holds, and their size on disk."""
 
     directory: Path | None
     entries: int
     files: int
     bytes: int
+    fits: int = 0
+    extensions: int = 0
 
     def __str__(self) -> str:
         if self.directory is None:
             return f"kernel cache: off ({CACHE_ENV} is 'none')"
-        return (f"kernel cache: {self.directory}\n  {self.entries} model(s), {self.files} file(s), "
-                f"{self.bytes / 1e6:.1f} MB")
+        return (f"kernel cache: {self.directory}\n  {self.entries} model(s), {self.fits} fitted law(s), "
+                f"{self.extensions} ahead-of-time extension(s), {self.files} file(s), {self.bytes / 1e6:.1f} MB")
 
 
 def _entry_files(directory: Path) -> list[Path]:
@@ -252,6 +351,9 @@ def _entry_files(directory: Path) -> list[Path]:
     pycache = directory / "__pycache__"
     if pycache.is_dir():
         found += [p for p in pycache.iterdir() if p.name.startswith(ENTRY_PREFIX)]
+    for sub in (FITS_DIR, AOT_DIR):  # everything in them is ours (entries, digests, build folders)
+        if (directory / sub).is_dir():
+            found += [p for p in (directory / sub).rglob("*") if not p.is_dir()]
     return found
 
 
@@ -261,13 +363,23 @@ def cache_info(directory: Path | None = None) -> CacheInfo:
         return CacheInfo(None, 0, 0, 0)
     files = _entry_files(directory)
     entries = sum(p.suffix == ".py" and p.parent == directory for p in files)
-    return CacheInfo(directory, entries, len(files), sum(p.stat().st_size for p in files if p.exists()))
+    fits = sum(p.suffix == ".npz" and p.parent == directory / FITS_DIR for p in files)
+    extensions = sum(p.name.endswith(".sha256") and p.parent == directory / AOT_DIR for p in files)
+    return CacheInfo(directory, entries, len(files), sum(p.stat().st_size for p in files if p.exists()), fits,
+                     extensions)
 
 
 def clear_cache(directory: Path | None = None) -> CacheInfo:
-    """Delete every kernel entry (sources and numba's files); returns what was there."""
+    """Delete every entry (kernel sources and numba's files, fitted quantities, ahead-of-time
+    extensions); returns what was there."""
     info = cache_info(directory)
     if info.directory is not None:
         for p in _entry_files(info.directory):
             p.unlink(missing_ok=True)
+        for sub in (AOT_DIR, FITS_DIR):  # the emptied build folders
+            for d in sorted((info.directory / sub).glob("**/"), key=lambda d: -len(d.parts)):
+                try:
+                    d.rmdir()
+                except OSError:
+                    pass
     return info

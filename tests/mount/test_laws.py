@@ -110,13 +110,16 @@ def test_pchip_curve_is_scipys_pchip_inside_and_its_end_tangents_outside(wang):
 
 
 def test_curve_integral_is_the_quadrature_of_the_law_and_builds_no_interpolator(wang, monkeypatch):
-    """Reference: adaptive quadrature (scipy.integrate.quad) of the law itself. The integral is
-    called inside root searches (scene loads call it thousands of times): it must not rebuild the
-    interpolator per call, which the patched constructor would catch."""
+    """Reference: adaptive quadrature (scipy.integrate.quad) of the law itself, inside the table
+    and beyond its ends (where the law is straight). The integral is called inside root searches
+    (scene loads call it thousands of times): it must not set the interpolation up again per call,
+    which the patched set-up would catch."""
     curve = wang.params.piston_curve
-    exact = quad(lambda d: float(curve.law(d)), 1e-3, 13.5e-3, points=list(curve.x[1:-1]), epsabs=0, epsrel=1e-13)[0]
-    monkeypatch.setattr("hdm_mj.mount.curves.PchipInterpolator", None)
-    assert curve.integral(1e-3, 13.5e-3) == pytest.approx(exact, rel=1e-12)
+    monkeypatch.setattr("hdm_mj.mount.curves._pchip_coefficients", None)
+    for a, b in ((1e-3, 13.5e-3), (-2e-3, 1e-3), (13.5e-3, 18e-3), (-1e-3, 17e-3), (5e-3, 5e-3), (9e-3, 2e-3)):
+        knots = [x for x in curve.x if min(a, b) < x < max(a, b)]
+        exact = quad(lambda d: float(curve.law(d)), a, b, points=knots or None, epsabs=0, epsrel=1e-13)[0]
+        assert curve.integral(a, b) == pytest.approx(exact, rel=1e-12, abs=1e-18)
 
 
 def test_compiled_laws_equal_the_python_laws_bit_for_bit(wang):
