@@ -133,7 +133,7 @@ def run_static(args) -> int:
 
     out = output_folder(args)
     model = load_model(args.mount, temperature=args.temperature)
-    st = static_test(model, amplitude_m=from_unit(args.amp, "mm"))
+    st = static_test(model, amplitude_m=from_unit(args.amp, "mm"), ahead_of_time=True)
     print(format_static_test(st))
     if out is not None:
         from ..record.figures import save_figure, static_figure

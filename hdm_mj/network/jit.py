@@ -26,7 +26,7 @@ from .invert import scalar_inverse_source
 from .laws import ScalarLaw, importable_name
 from .parameters import parameter_array
 
-__all__ = ["Kernels", "build_kernels", "entry_text"]
+__all__ = ["Kernels", "build_kernels", "entry_text", "entry_name"]
 
 log = logging.getLogger(__name__)
 
@@ -58,15 +58,27 @@ def build_kernels(cn) -> Kernels:
     laws = cn.equation_set.laws
     why = _not_importable(laws) or ("the cache is off" if cache.cache_dir() is None else None)
     if why is None:
-        fns = [u.law.fn if isinstance(u.law, ScalarLaw) else u.law for u in laws.values()] + [parameter_array]
         try:
-            module = cache.cached_module(entry_text(cn), functions=fns)
+            module = cache.cached_module(entry_text(cn), functions=_law_functions(cn))
             return Kernels(module.kernel, module.kernel_many, module=module.__name__)
         except (OSError, RuntimeError) as exc:  # an unwritable cache, or numba finding no place to cache
             why = f"the cache entry could not be written or loaded ({exc})"
             warnings.warn(f"{cn.name}: kernels compiled without the cache: {why}", RuntimeWarning, stacklevel=3)
     log.debug("%s: kernels compiled in memory: %s", cn.name, why)
     return _in_memory(cn, why)
+
+
+def _law_functions(cn) -> list:
+    return [u.law.fn if isinstance(u.law, ScalarLaw) else u.law for u in cn.equation_set.laws.values()] + [parameter_array]
+
+
+def entry_name(cn) -> str | None:
+    """The importable name :func:`build_kernels` gives the network's cache entry (``Kernels.module``),
+    found without importing numba or the entry; None where the kernels are not cached (a law that
+    cannot be imported by name, the cache off)."""
+    if _not_importable(cn.equation_set.laws) or cache.cache_dir() is None:
+        return None
+    return cache.ENTRY_PREFIX + cache.entry_key(entry_text(cn), cache.source_files(_law_functions(cn)))[:24]
 
 
 def _in_memory(cn, why: str) -> Kernels:

@@ -118,13 +118,23 @@ class Engine:
         """``kernels``: the network's compiled kernels (default ``compiled.njit()``); without a
         cache entry (``kernels.module`` None) the engine is compiled in memory. Runs use
         ``compiled.parameters`` unless given others."""
-        self._group = _build(compiled, input_index, force_output, compiled.njit() if kernels is None else kernels)
+        self._group = _build(compiled, input_index, force_output, kernels)
         self.n_states = compiled.n_states
         self.n_outputs = len(compiled.outputs)
         #: states outside the period map (read by no derivative: counters, clocks)
         self.observers = observer_states(compiled)
         self._compiled = compiled
         self.parameters = compiled.parameters
+
+    def ahead_of_time(self) -> bool:
+        """Run :meth:`record` on the network's ahead-of-time compiled engine (:mod:`hdm_mj.network.aot`):
+        built into the cache on the first call for a network (about as long as its JIT compilation),
+        imported by later processes without numba. True when records now run on it; False where it
+        cannot be built (no C compiler or numba.pycc, the cache off, a law the cache cannot import):
+        records then run the JIT engine, with the same results. Same numbers bit for bit as the JIT
+        engine (tests/rig/test_ahead_of_time.py); it holds the GIL, so only records (one case, one
+        call) use it and :meth:`run`'s threads stay on the JIT engine."""
+        return self._group.ahead_of_time()
 
     def _vector(self, parameters) -> np.ndarray:
         return self.parameters if parameters is None else self._compiled.run_vector(parameters)
@@ -258,19 +268,115 @@ def _stepping_text(sizes: dict, kernel_import: str | None, *, cache: bool) -> st
     return "\n".join(lines) + "\n"
 
 
-def _build(compiled, input_index, force_output, kernels):
-    """The compiled ``group`` runner of one network structure (see :mod:`hdm_mj.rig.stepping`): from
-    the network's kernel cache entry when it has one (then cached too), else compiled in memory;
-    kept for the process by the kernels it calls and its sizes."""
+def _build(compiled, input_index, force_output, kernels=None):
+    """The ``group`` runner of one network structure (see :class:`_GroupRunner`), kept for the
+    process by the kernels it calls and its sizes. Without ``kernels`` the network's are found by
+    the name of their cache entry, so nothing is compiled or imported from numba until a run needs it."""
     iv, ix, ip = input_index
     sizes = {"NX": compiled.n_states, "NY": len(compiled.outputs), "NU": len(compiled.inputs), "IV": iv, "IX": ix,
              "IP": ip, "JF": force_output}
-    key = (kernels.module or kernels.kernel_many, tuple(sizes.values()))
+    from ..network.jit import entry_name
+
+    entry = kernels.module if kernels is not None else entry_name(compiled)
+    if kernels is None and entry is None:
+        kernels = compiled.njit()  # compiled in memory: known by its dispatcher only
+    key = (entry or kernels.kernel_many, tuple(sizes.values()))
     with _GROUPS_LOCK:
         group = _GROUPS.get(key)
         if group is None:
-            group = _GROUPS[key] = _compile_group(compiled.name, sizes, kernels)
+            group = _GROUPS[key] = _GroupRunner(compiled.name, sizes, compiled.njit if kernels is None else
+                                                (lambda: kernels), entry)
         return group
+
+
+#: the exact types the engine passes ``group`` (C-contiguous arrays): the extension's signature
+_GROUP_SIGNATURE = ("i8(i8[::1], f8[:,::1], f8[:,::1], i8[:,::1], f8[:,:,::1], f8[:,::1], i8, f8[:,::1], i8[:,::1], "
+                    "f8[:,::1], f8[:,:,::1], f8[:,::1], i8, f8[::1])")
+_GROUP_DTYPES = ("i8", "f8", "f8", "i8", "f8", "f8", None, "f8", "i8", "f8", "f8", "f8", None, "f8")
+
+
+class _GroupRunner:
+    """The compiled ``group`` of one network structure (:mod:`hdm_mj.rig.stepping`), two ways.
+
+    - JIT: numba, ``nogil``, from the network's kernel cache entry when it has one (then cached
+      too), else compiled in memory; compiled (or loaded) on the first call that needs it;
+    - ahead of time (:mod:`hdm_mj.network.aot`), once :meth:`ahead_of_time` found or built it:
+      records (calls with a history: one case, one call) run it, without numba in the process.
+      It holds the GIL, so the threaded groups of ``Engine.run`` stay on the JIT compilation.
+    Both compile the same text (the stepping module of the kernel cache entry) with the same
+    types; their numbers agree bit for bit (tests/rig/test_ahead_of_time.py).
+    """
+
+    def __init__(self, name: str, sizes: dict, kernels_of, entry: str | None):
+        self._name, self._sizes, self._entry = name, sizes, entry
+        self._kernels_of = kernels_of  # () -> Kernels; dropped once called (it may hold a network)
+        self._kernels = None
+        self._jit = None
+        self._extension = None
+        self._lock = threading.Lock()
+
+    @property
+    def jit(self):
+        """The numba dispatcher of ``group`` (compiled or loaded on first use)."""
+        if self._jit is None:
+            with self._lock:
+                if self._jit is None:
+                    self._jit = _compile_group(self._name, self._sizes, self._network_kernels())
+        return self._jit
+
+    def _network_kernels(self):
+        if self._kernels is None:
+            self._kernels, self._kernels_of = self._kernels_of(), None
+        return self._kernels
+
+    def __call__(self, *args):
+        ext = self._extension
+        if ext is not None and args[11].shape[0] > 0 and _exact_types(args):
+            return ext.group(*args)
+        return self.jit(*args)
+
+    def ahead_of_time(self) -> bool:
+        """Find or build the extension (see ``Engine.ahead_of_time``); True when records use it."""
+        if self._extension is not None or self._entry is None:
+            return self._extension is not None
+        from ..network import aot
+        from ..network.cache import source_files
+
+        if not aot.enabled():
+            return False
+        with self._lock:
+            from . import lanes
+
+            text = _stepping_text(self._sizes, self._entry, cache=True)
+            key = aot.extension_key(text, source_files([getattr(lanes, name) for name in lanes.COMPILED]))
+            ext = aot.load_extension(key)
+            if ext is None and aot.build_failure(key) is None:
+                ext = self._build_extension(key, text)
+            self._extension = ext
+        return ext is not None
+
+    def _build_extension(self, key: str, text: str):
+        """Compile the JIT cache entry's ``group`` ahead of time (the module is the one the JIT path
+        imports, so the kernel's entry must be in place: the network's kernels are loaded first)."""
+        from ..network import aot, cache
+
+        from . import lanes
+
+        if self._network_kernels().module != self._entry:  # the cache would not hold the kernels
+            return None
+        lanes.compile_lanes()
+        try:
+            module = cache.cached_module(text, functions=[getattr(lanes, name) for name in lanes.COMPILED])
+        except (OSError, RuntimeError):
+            return None
+        return aot.build_extension(key, {"group": (module.group.py_func, _GROUP_SIGNATURE)})
+
+
+def _exact_types(args) -> bool:
+    for a, dtype in zip(args, _GROUP_DTYPES):
+        if dtype is not None and not (a.dtype.str[1:] == dtype and a.flags.c_contiguous):
+            return False
+    return True
 
 
 def _compile_group(name: str, sizes: dict, kernels):

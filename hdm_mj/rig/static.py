@@ -40,11 +40,18 @@ def static_stiffness(t, deflection, force) -> float:
 
 @accepts_quantities(amplitude_m="m")
 def static_test(model: MountModel, *, amplitude_m: float = DEFAULT_STATIC_AMPLITUDE, samples: int = 2001,
-                rtol: float = DEFAULT_RTOL) -> StaticTestResult:
+                rtol: float = DEFAULT_RTOL, ahead_of_time: bool = False) -> StaticTestResult:
     """Run the quasi-static loading cycle and fit the static stiffness.
 
     The step is the fewest whole steps per cycle that keep RK4 stable and accurate to ``rtol`` on the
     model linearised unloaded, rounded up to a multiple of ``samples - 1``.
+
+    ``ahead_of_time``: run the cycle on the model's ahead-of-time compiled engine
+    (:meth:`~hdm_mj.rig.engine.Engine.ahead_of_time`), built into the cache on the first call for
+    a model (about as long as the JIT compilation) and imported by later processes without numba:
+    what ``hdm-mj static`` does, so that its warm start stays under a second. Same result bit for
+    bit; where it cannot be built (no C compiler) the JIT engine runs, silently. Off by default: a
+    caller that goes on to sweeps needs the JIT engine anyway, and would pay for both.
     """
     X1 = checks.positive_number("amplitude_m", amplitude_m, "mm")
     samples = checks.positive_int("samples", samples, minimum=3)
@@ -54,7 +61,10 @@ def static_test(model: MountModel, *, amplitude_m: float = DEFAULT_STATIC_AMPLIT
     steps = every * (samples - 1)
     dt = LOADING_PERIOD / steps
     x_start = model.initial_state(model.rest(0.0, 0.0))
-    ys, _, x_end = engine_for(model).record(x_start, d0=0.0, amp=X1, omega=2 * np.pi * LOADING_FREQUENCY, preload=0.0,
+    engine = engine_for(model)
+    if ahead_of_time:
+        engine.ahead_of_time()
+    ys, _, x_end = engine.record(x_start, d0=0.0, amp=X1, omega=2 * np.pi * LOADING_FREQUENCY, preload=0.0,
                                             steps_per_period=steps, periods=1, every=every)
     # the cycle's last sample (back at zero deflection, at rest) closes the loop
     last = model.compiled.evaluate_outputs(LOADING_PERIOD, x_end, model.inputs(v=0.0, x=0.0, preload=0.0))

@@ -122,8 +122,8 @@ def test_the_engine_cached_with_the_kernels_and_compiled_in_memory_agree_bit_for
     index = lumped_model.input_index()
     cached = Engine(lumped_model.compiled, input_index=index, kernels=kernels)
     memory = Engine(lumped_model.compiled, input_index=index, kernels=replace(kernels, module=None))
-    assert cached._group.py_func.__globals__["__name__"].startswith("hdm_mj_kernels_")
-    assert memory._group.py_func.__globals__.get("__name__") in (None, "builtins")
+    assert cached._group.jit.py_func.__globals__["__name__"].startswith("hdm_mj_kernels_")
+    assert memory._group.jit.py_func.__globals__.get("__name__") in (None, "builtins")
     batch = harmonic_batch(lumped_model, np.array([3.0, 30.0]), np.array([1e-3, 1e-3]), np.array([800.0, 800.0]),
                            rtol=1e-6)
     np.testing.assert_array_equal(cached.run(batch).K, memory.run(batch).K)
