@@ -189,18 +189,24 @@ def load_arrays(path: Path, key: str) -> dict[str, np.ndarray] | None:
     try:
         with np.load(path, allow_pickle=False) as z:
             data = {k: z[k] for k in z.files}
-    except FileNotFoundError:
+    except OSError:  # none there, or no directory to hold it
         return None
     except Exception as exc:  # a damaged zip raises many types
-        log.debug("cache entry %s unreadable (%s: %s): removed", path, type(exc).__name__, exc)
-        path.unlink(missing_ok=True)
+        _discard(path, f"unreadable ({type(exc).__name__}: {exc})")
         return None
     stored_key, digest = data.pop("__key__", None), data.pop("__digest__", None)
     if stored_key is None or digest is None or str(stored_key) != key or str(digest) != _array_digest(data):
-        log.debug("cache entry %s is not the entry of its key: removed", path)
-        path.unlink(missing_ok=True)
+        _discard(path, "not the entry of its key")
         return None
     return data
+
+
+def _discard(path: Path, why: str) -> None:
+    log.debug("cache entry %s %s: removed", path, why)
+    try:
+        path.unlink(missing_ok=True)
+    except OSError:
+        pass
 
 
 def store_arrays(path: Path, key: str, arrays: dict[str, np.ndarray]) -> None:
