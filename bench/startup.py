@@ -2,13 +2,16 @@
 
     python bench/startup.py [--runs 7] [-- COMMAND ...]      (default command: static wang2005)
 
-Each round runs the command once with a fresh, empty cache directory and once with the shared warm
-one, back to back, so the machine's load drifts into both alike; the medians are printed, with the
-stages of a warm start measured the same way (interpreter, imports of the command line, the mount
-model, its kernels) so that what remains can be read off. Target (issue 15): `hdm-mj static
-wang2005` warm <= 1.0 s. The processes run with Python's bytecode cache on, as an installed
-package has it, even where the calling environment sets PYTHONDONTWRITEBYTECODE (which would make
-every process compile every module of the package again, a few tenths of a second).
+Each round runs the command with a fresh, empty cache directory and with the shared warm one, each
+both ways: as it is (``static`` builds and then imports its ahead-of-time engine, hdm_mj.network.aot)
+and with ``HDM_MJ_AOT=off`` (the JIT engine, numba loaded from its cache), back to back, so the
+machine's load drifts into all alike; the medians are printed, with the stages of a warm start
+measured the same way (interpreter, imports of the command line, the mount loaded with its fitted
+laws from the cache, the model compiled, the static test on the ahead-of-time engine) so that what
+remains can be read off. Target (issue 15): `hdm-mj static wang2005` warm <= 1.0 s. The processes
+run with Python's bytecode cache on, as an installed package has it, even where the calling
+environment sets PYTHONDONTWRITEBYTECODE (which would make every process compile every module of
+the package again, a few tenths of a second).
 """
 
 from __future__ import annotations
@@ -28,17 +31,20 @@ REPO = Path(__file__).resolve().parents[1]
 STAGES = {
     "python -c pass": "pass",
     "import the command line": "import hdm_mj.cli.main",
-    "+ mount model compiled (Python path)": "from hdm_mj.mount import load_model; load_model('wang2005').compiled",
-    "+ numba kernels loaded (cache)": "import numpy as np; from hdm_mj.mount import load_model; "
-                                      "c = load_model('wang2005').compiled; "
-                                      "c.njit().kernel(0.0, np.zeros(c.n_states), np.zeros(len(c.inputs)), "
-                                      "np.zeros(c.n_states), np.zeros(len(c.outputs)), c.parameters)",
+    "+ mount loaded (fitted laws cached)": "import hdm_mj.cli.main; from hdm_mj.mount import load_model; "
+                                           "load_model('wang2005')",
+    "+ model compiled (Python path)": "import hdm_mj.cli.main; from hdm_mj.mount import load_model; "
+                                      "load_model('wang2005').compiled",
+    "+ static test (ahead-of-time engine)": "import hdm_mj.cli.main; from hdm_mj.mount import load_model; "
+                                            "from hdm_mj.rig import static_test; "
+                                            "static_test(load_model('wang2005'), ahead_of_time=True)",
 }
+JIT_ONLY = {"HDM_MJ_AOT": "off"}
 
 
-def _timed(argv: list[str], cache: Path) -> tuple[float, float]:
+def _timed(argv: list[str], cache: Path, extra: dict | None = None) -> tuple[float, float]:
     """(wall, CPU) seconds of one process; CPU time (user + system) is less sensitive to a loaded machine."""
-    env = dict(os.environ, HDM_MJ_CACHE_DIR=str(cache), MPLBACKEND="Agg")
+    env = dict(os.environ, HDM_MJ_CACHE_DIR=str(cache), MPLBACKEND="Agg", **(extra or {}))
     env.pop("PYTHONDONTWRITEBYTECODE", None)  # measure as installed: Python keeps the modules' bytecode
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
@@ -59,25 +65,33 @@ def main() -> None:
     argv = cli + args.command
     with tempfile.TemporaryDirectory(prefix="hdm-mj-startup-") as tmp:
         warm_dir = Path(tmp) / "warm"
-        _timed(argv, warm_dir)  # fill the warm cache
-        cold, warm = [], []
+        _timed(argv, warm_dir)  # fill the warm cache: ahead-of-time engine ...
+        _timed(argv, warm_dir, JIT_ONLY)  # ... and the JIT one
+        cold, cold_jit, warm, warm_jit = [], [], [], []
         stages: dict[str, list[tuple[float, float]]] = {k: [] for k in STAGES}
         for r in range(args.runs):
             cold.append(_timed(argv, Path(tmp) / f"cold{r}"))
+            cold_jit.append(_timed(argv, Path(tmp) / f"cold_jit{r}", JIT_ONLY))
             warm.append(_timed(argv, warm_dir))
+            warm_jit.append(_timed(argv, warm_dir, JIT_ONLY))
             for label, code in STAGES.items():
                 stages[label].append(_timed([sys.executable, "-c", code], warm_dir))
+
     def med(runs, k):
         return statistics.median(r[k] for r in runs)
 
     print(f"hdm-mj {' '.join(args.command)}: {args.runs} runs each, medians (wall, and CPU time of the process)")
-    print(f"  cold cache  wall {med(cold, 0):6.2f} s   cpu {med(cold, 1):6.2f} s")
-    print(f"  warm cache  wall {med(warm, 0):6.2f} s   cpu {med(warm, 1):6.2f} s   cold/warm {med(cold, 0) / med(warm, 0):.1f}x"
-          f"   target warm <= 1.0 s")
+    print(f"  cold cache                     wall {med(cold, 0):6.2f} s   cpu {med(cold, 1):6.2f} s")
+    print(f"  cold cache, JIT only           wall {med(cold_jit, 0):6.2f} s   cpu {med(cold_jit, 1):6.2f} s   "
+          f"cold/cold JIT {med(cold, 0) / med(cold_jit, 0):.2f}x (the ahead-of-time build)")
+    print(f"  warm cache                     wall {med(warm, 0):6.2f} s   cpu {med(warm, 1):6.2f} s   "
+          f"cold/warm {med(cold, 0) / med(warm, 0):.1f}x   target warm <= 1.0 s")
+    print(f"  warm cache, JIT only           wall {med(warm_jit, 0):6.2f} s   cpu {med(warm_jit, 1):6.2f} s   "
+          f"JIT/ahead-of-time {med(warm_jit, 0) / med(warm, 0):.2f}x")
     print(f"  load average now {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores (wall times stretch with it)")
     print("  warm start, cumulative stages (separate processes):")
     for label, times in stages.items():
-        print(f"    {label:<40} wall {med(times, 0):6.2f} s   cpu {med(times, 1):6.2f} s")
+        print(f"    {label:<42} wall {med(times, 0):6.2f} s   cpu {med(times, 1):6.2f} s")
 
 
 if __name__ == "__main__":
