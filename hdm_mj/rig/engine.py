@@ -127,13 +127,13 @@ class Engine:
         self.parameters = compiled.parameters
 
     def ahead_of_time(self) -> bool:
-        """Run :meth:`record` on the network's ahead-of-time compiled engine (:mod:`hdm_mj.network.aot`):
-        built into the cache on the first call for a network (about as long as its JIT compilation),
-        imported by later processes without numba. True when records now run on it; False where it
-        cannot be built (no C compiler or numba.pycc, the cache off, a law the cache cannot import):
-        records then run the JIT engine, with the same results. Same numbers bit for bit as the JIT
-        engine (tests/rig/test_ahead_of_time.py); it holds the GIL, so only records (one case, one
-        call) use it and :meth:`run`'s threads stay on the JIT engine."""
+        """Run :meth:`record` on the network's ahead-of-time compiled engine (:mod:`hdm_mj.network.aot`)
+        from now on: built into the cache at the first record of a network (about as long as its
+        JIT compilation), imported by later processes without numba. False where there can be none
+        (the cache or the path off, a law the cache cannot import); where it cannot be built (no C
+        compiler or numba.pycc) records run the JIT engine, silently, with the same results. Same
+        numbers bit for bit as the JIT engine (tests/rig/test_ahead_of_time.py); it holds the GIL,
+        so only records (one case, one call) use it and :meth:`run`'s threads stay on the JIT one."""
         return self._group.ahead_of_time()
 
     def _vector(self, parameters) -> np.ndarray:
@@ -289,20 +289,15 @@ def _build(compiled, input_index, force_output, kernels=None):
         return group
 
 
-#: the exact types the engine passes ``group`` (C-contiguous arrays): the extension's signature
-_GROUP_SIGNATURE = ("i8(i8[::1], f8[:,::1], f8[:,::1], i8[:,::1], f8[:,:,::1], f8[:,::1], i8, f8[:,::1], i8[:,::1], "
-                    "f8[:,::1], f8[:,:,::1], f8[:,::1], i8, f8[::1])")
-_GROUP_DTYPES = ("i8", "f8", "f8", "i8", "f8", "f8", None, "f8", "i8", "f8", "f8", "f8", None, "f8")
-
-
 class _GroupRunner:
     """The compiled ``group`` of one network structure (:mod:`hdm_mj.rig.stepping`), two ways.
 
     - JIT: numba, ``nogil``, from the network's kernel cache entry when it has one (then cached
       too), else compiled in memory; compiled (or loaded) on the first call that needs it;
-    - ahead of time (:mod:`hdm_mj.network.aot`), once :meth:`ahead_of_time` found or built it:
-      records (calls with a history: one case, one call) run it, without numba in the process.
-      It holds the GIL, so the threaded groups of ``Engine.run`` stay on the JIT compilation.
+    - ahead of time (:mod:`hdm_mj.network.aot`), once :meth:`ahead_of_time` asked for it: records
+      (calls with a history: one case, one call) run an extension compiled for the exact types of
+      the call (found in the cache, or built there at the first such call), without numba in the
+      process. It holds the GIL, so the threaded groups of ``Engine.run`` stay on the JIT one.
     Both compile the same text (the stepping module of the kernel cache entry) with the same
     types; their numbers agree bit for bit (tests/rig/test_ahead_of_time.py).
     """
@@ -312,7 +307,8 @@ class _GroupRunner:
         self._kernels_of = kernels_of  # () -> Kernels; dropped once called (it may hold a network)
         self._kernels = None
         self._jit = None
-        self._extension = None
+        self._ahead = False
+        self._extensions: dict[str, object] = {}  # by signature; None: none to be had
         self._lock = threading.Lock()
 
     @property
@@ -330,32 +326,46 @@ class _GroupRunner:
         return self._kernels
 
     def __call__(self, *args):
-        ext = self._extension
-        if ext is not None and args[11].shape[0] > 0 and _exact_types(args):
-            return ext.group(*args)
+        if self._ahead and args[11].shape[0] > 0:  # a record
+            ext = self._extension_for(args)
+            if ext is not None:
+                return ext.group(*args)
         return self.jit(*args)
 
     def ahead_of_time(self) -> bool:
-        """Find or build the extension (see ``Engine.ahead_of_time``); True when records use it."""
-        if self._extension is not None or self._entry is None:
-            return self._extension is not None
+        """Run records on the extension from now on (see ``Engine.ahead_of_time``); False where
+        there can be none (the kernels not cached, the path turned off)."""
+        from ..network import aot
+
+        self._ahead = self._entry is not None and aot.enabled()
+        return self._ahead
+
+    def _extension_for(self, args):
+        """The extension for the types of ``args``: imported, or built into the cache (None when
+        it cannot be had, or the types are not the plain C-contiguous ones the engine passes)."""
+        signature = _signature(args)
+        if signature is None:
+            return None
+        found = self._extensions.get(signature, self)
+        if found is not self:
+            return found
         from ..network import aot
         from ..network.cache import source_files
 
-        if not aot.enabled():
-            return False
+        from . import lanes
+
         with self._lock:
-            from . import lanes
+            if signature not in self._extensions:
+                text = _stepping_text(self._sizes, self._entry, cache=True)
+                key = aot.extension_key(f"{text}\n# group{signature}\n",
+                                        source_files([getattr(lanes, name) for name in lanes.COMPILED]))
+                ext = aot.load_extension(key)
+                if ext is None and aot.build_failure(key) is None:
+                    ext = self._build_extension(key, text, signature)
+                self._extensions[signature] = ext
+            return self._extensions[signature]
 
-            text = _stepping_text(self._sizes, self._entry, cache=True)
-            key = aot.extension_key(text, source_files([getattr(lanes, name) for name in lanes.COMPILED]))
-            ext = aot.load_extension(key)
-            if ext is None and aot.build_failure(key) is None:
-                ext = self._build_extension(key, text)
-            self._extension = ext
-        return ext is not None
-
-    def _build_extension(self, key: str, text: str):
+    def _build_extension(self, key: str, text: str, signature: str):
         """Compile the JIT cache entry's ``group`` ahead of time (the module is the one the JIT path
         imports, so the kernel's entry must be in place: the network's kernels are loaded first)."""
         from ..network import aot, cache
@@ -369,14 +379,33 @@ class _GroupRunner:
             module = cache.cached_module(text, functions=[getattr(lanes, name) for name in lanes.COMPILED])
         except (OSError, RuntimeError):
             return None
-        return aot.build_extension(key, {"group": (module.group.py_func, _GROUP_SIGNATURE)})
+        return aot.build_extension(key, {"group": (module.group.py_func, f"i8{signature}")})
 
 
-def _exact_types(args) -> bool:
-    for a, dtype in zip(args, _GROUP_DTYPES):
-        if dtype is not None and not (a.dtype.str[1:] == dtype and a.flags.c_contiguous):
-            return False
-    return True
+def _signature(args) -> str | None:
+    """numba's signature of the arguments, ``(i8[::1], f8[:, ::1], ..., Tuple((...)))``, found
+    without numba (what ``numba.typeof`` gives for C-contiguous int64 and float64 arrays, ints,
+    floats and tuples of them); None for anything else (the JIT path takes it)."""
+    parts = [_type_of(a) for a in args]
+    return None if None in parts else f"({', '.join(parts)})"
+
+
+def _type_of(a) -> str | None:
+    if isinstance(a, np.ndarray):
+        code = a.dtype.str[1:]
+        if code not in ("f8", "i8") or a.ndim == 0 or not a.flags.c_contiguous:
+            return None
+        return f"{code}[{', '.join([':'] * (a.ndim - 1) + ['::1'])}]"
+    if isinstance(a, tuple):
+        parts = [_type_of(v) for v in a]
+        return None if not a or None in parts else f"Tuple(({', '.join(parts)},))"
+    if isinstance(a, (bool, np.bool_)):
+        return None
+    if isinstance(a, (int, np.integer)):
+        return "i8"
+    if isinstance(a, (float, np.floating)):
+        return "f8"
+    return None
 
 
 def _compile_group(name: str, sizes: dict, kernels):

@@ -26,26 +26,47 @@ def _same_bits(a, b):
     return a.shape == b.shape and a.tobytes() == b.tobytes()
 
 
+def _compiler_works() -> bool:
+    """numba.pycc's own check for a working C compiler (False without pycc)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        try:
+            from numba.pycc.platform import external_compiler_works
+        except ImportError:
+            return False
+    return bool(external_compiler_works())
+
+
+def _record_at_rest(model):
+    return engine_for(model).record(model.initial_state(model.equilibrium(0.0)), d0=0.0, amp=1e-3, omega=1.0,
+                                    preload=0.0, steps_per_period=8, periods=1)
+
+
 @pytest.fixture
 def wang_on_both(wang):
-    """The default mount's engine with its extension (built into the cache if missing), and the
+    """The default mount's engine runner with its extension (built into the cache if missing), the
     JIT path restored afterwards for the other tests (the model is shared by the session)."""
     runner = engine_for(wang)._group
     if not engine_for(wang).ahead_of_time():
-        pytest.skip("no ahead-of-time engine here (no C compiler or pycc, or the cache off)")
-    extension = runner._extension
-    runner._extension = None
-    yield runner, extension
-    runner._extension = None
+        pytest.skip("the ahead-of-time path is off here (HDM_MJ_AOT or the cache)")
+    try:
+        _record_at_rest(wang)
+        if not any(e is not None for e in runner._extensions.values()):
+            assert not _compiler_works(), "a C compiler works here, yet no extension was built or found"
+            pytest.skip("no C compiler here: records run the JIT engine")
+        runner._ahead = False
+        yield runner
+    finally:
+        runner._ahead = False
 
 
 def test_the_static_test_on_the_extension_equals_the_jit_one_bit_for_bit(wang, wang_on_both):
     """Reference: the JIT engine (numba's own compilation of the same stepping text and kernel).
     Both compile the same functions with the same types for the same CPU and without fast-math,
     so LLVM emits the same arithmetic: every sample agrees to the bit, not to a tolerance."""
-    runner, extension = wang_on_both
+    runner = wang_on_both
     jit = static_test(wang)
-    runner._extension = extension
+    runner._ahead = True
     ahead = static_test(wang)
     for name in FIELDS:
         assert _same_bits(getattr(jit, name), getattr(ahead, name)), name
@@ -55,36 +76,36 @@ def test_the_static_test_on_the_extension_equals_the_jit_one_bit_for_bit(wang, w
 def test_a_harmonic_record_on_the_extension_equals_the_jit_one_bit_for_bit(wang, wang_on_both):
     """The other regime of the same code: 1 mm at 10 Hz about the 800 N equilibrium (track flow
     in transition, the upper chamber through its contact stage), two periods sampled every step."""
-    runner, extension = wang_on_both
+    runner = wang_on_both
     eng = engine_for(wang)
     eq = wang.equilibrium(800.0)
     args = dict(d0=eq.deflection, amp=1e-3, omega=2 * np.pi * 10.0, preload=800.0, steps_per_period=400, periods=2)
     x0 = wang.initial_state(eq)
     jit = eng.record(x0, **args)
-    runner._extension = extension
+    runner._ahead = True
     ahead = eng.record(x0, **args)
     for a, b in zip(jit, ahead):
         assert _same_bits(a, b)
 
 
-def test_only_records_run_on_the_extension(wang, wang_on_both):
+def test_only_records_run_on_the_extension(wang, wang_on_both, monkeypatch):
     """A run (threaded groups, no history) must stay on the JIT engine, which releases the GIL:
     a stand-in extension that fails on any call shows which path each call takes."""
     from hdm_mj.rig.harmonic import harmonic_batch
 
-    runner, _ = wang_on_both
+    runner = wang_on_both
 
     class Refusing:
         @staticmethod
         def group(*args):
             raise AssertionError("called the extension")
 
-    runner._extension = Refusing()
+    monkeypatch.setattr(runner, "_extensions", {k: Refusing() for k in runner._extensions})
+    runner._ahead = True
     batch = harmonic_batch(wang, np.array([10.0]), np.array([1e-4]), np.array([800.0]), rtol=1e-4)
     engine_for(wang).run(batch, workers=2, groups=2)
     with pytest.raises(AssertionError, match="called the extension"):
-        engine_for(wang).record(wang.initial_state(wang.equilibrium(0.0)), d0=0.0, amp=1e-3, omega=1.0, preload=0.0,
-                                steps_per_period=8, periods=1)
+        _record_at_rest(wang)
 
 
 def test_without_a_c_compiler_the_static_test_runs_the_jit_engine_silently(lumped_path, tmp_path, monkeypatch):
@@ -100,7 +121,7 @@ def test_without_a_c_compiler_the_static_test_runs_the_jit_engine_silently(lumpe
         warnings.simplefilter("error")
         fallback = static_test(model, ahead_of_time=True)
     runner = engine_for(model)._group
-    assert runner._extension is None and runner._jit is not None
+    assert runner._ahead and list(runner._extensions.values()) == [None] and runner._jit is not None
     reference = static_test(model)
     for name in FIELDS:
         assert _same_bits(getattr(fallback, name), getattr(reference, name)), name
@@ -128,5 +149,6 @@ def test_a_warm_static_command_imports_neither_numba_nor_scipy():
         assert r.returncode == 0, r.stderr
     warm = json.loads(runs[1].stdout)
     if not warm["aot"]:
-        pytest.skip("no ahead-of-time engine could be built here (no C compiler or pycc)")
+        assert not _compiler_works(), "a C compiler works here, yet the warm static ran without its extension"
+        pytest.skip("no C compiler here: the static command runs the JIT engine")
     assert warm["code"] == 0 and warm["loaded"] == []
