@@ -5,6 +5,7 @@ import json
 import os
 import subprocess
 import sys
+import sysconfig
 import textwrap
 from pathlib import Path
 
@@ -80,6 +81,38 @@ def test_an_extension_built_here_is_imported_by_another_process_without_numba(bu
     info = cache_info()
     assert info.extensions == 1 and "1 ahead-of-time extension(s)" in str(info)
     assert not [p for p in (cache / "kernels" / AOT_DIR).iterdir() if p.name.startswith(".")]  # no build folder left
+
+
+BUILDER = textwrap.dedent("""
+    import json, sys
+    import numpy as np
+    from tests.network.test_aot import SIGNATURE, weighted_sum
+    from hdm_mj.network import aot
+    ext = aot.build_extension(sys.argv[1], {"weighted_sum": (weighted_sum.py_func, SIGNATURE)})
+    print(json.dumps({"value": None if ext is None else ext.weighted_sum(np.array([1.0, 2.0, 3.0]), 0.5),
+                      "failure": aot.build_failure(sys.argv[1])}))
+""")
+
+
+def test_two_processes_building_the_same_extension_at_once(tmp_path):
+    """Both get a working extension; one extension and its digest are left, no build folder."""
+    key = _key(tmp_path)
+    env = dict(os.environ, **{CACHE_ENV: str(tmp_path)}, PYTHONPATH=str(REPO))
+    env.pop(aot.AOT_ENV, None)
+    procs = [subprocess.Popen([sys.executable, "-c", BUILDER, key], cwd=REPO, env=env, stdout=subprocess.PIPE,
+                              stderr=subprocess.PIPE, text=True) for _ in range(2)]
+    results = []
+    for proc in procs:
+        out, err = proc.communicate(timeout=300)
+        assert proc.returncode == 0, err
+        results.append(json.loads(out))
+    if all(r["value"] is None for r in results):
+        pytest.skip(f"no ahead-of-time extension can be built here: {results[0]['failure']}")
+    assert [r["value"] for r in results] == [7.0, 7.0]
+    left = sorted(p.name for p in (tmp_path / "kernels" / AOT_DIR).iterdir())
+    suffix = sysconfig.get_config_var("EXT_SUFFIX")
+    assert len(left) == 2 and {n.endswith(suffix) for n in left} == {True, False} and left[1].endswith(".sha256")
+    assert _load_elsewhere(tmp_path, key)["value"] == 7.0
 
 
 def test_a_damaged_extension_is_removed_never_imported(built):
