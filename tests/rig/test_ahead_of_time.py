@@ -152,3 +152,40 @@ def test_a_warm_static_command_imports_neither_numba_nor_scipy():
         assert not _compiler_works(), "a C compiler works here, yet the warm static ran without its extension"
         pytest.skip("no C compiler here: the static command runs the JIT engine")
     assert warm["code"] == 0 and warm["loaded"] == []
+
+
+def test_the_signature_found_without_numba_is_numbas_own(lumped_model):
+    """Reference: numba.typeof of each argument of a record call (read-only aside: the extension
+    takes the vector as a plain array and never writes it)."""
+    import numba
+    from numba.core import sigutils, types
+
+    from hdm_mj.rig import engine
+
+    eng = engine_for(lumped_model)
+    seen = []
+    real = eng._group
+
+    class Spy:
+        def __call__(self, *args):
+            seen.append(args)
+            return real(*args)
+
+    eng._group = Spy()
+    try:
+        eng.record(lumped_model.initial_state(lumped_model.equilibrium(0.0)), d0=0.0, amp=1e-3, omega=1.0,
+                   preload=0.0, steps_per_period=8, periods=1)
+    finally:
+        eng._group = real
+    (args,) = seen
+    ours, _ = sigutils.normalize_signature("i8" + engine._signature(args))
+
+    def plain(t):
+        if isinstance(t, types.Array):
+            return types.Array(t.dtype, t.ndim, t.layout)
+        if isinstance(t, types.BaseTuple):
+            return types.Tuple(tuple(plain(v) for v in t))
+        return t
+
+    assert tuple(ours) == tuple(plain(numba.typeof(a)) for a in args)
+    assert engine._signature(args[:1] + (np.asfortranarray(np.zeros((2, 2))),) + args[2:]) is None
