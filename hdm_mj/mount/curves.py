@@ -44,7 +44,7 @@ class MonotoneCurve:
     with its end slopes; callers that must not extrapolate check ``contains``.
 
     The coefficients are scipy's (``PchipInterpolator``), set up once per table and kept in the
-    cache across processes (:mod:`~hdm_mj.mount.fitted`); :meth:`integral` integrates them itself.
+    cache across processes (:mod:`~hdm_mj.mount.fitted`).
     """
 
     def __init__(self, x, y, *, name: str = "curve"):
@@ -61,12 +61,8 @@ class MonotoneCurve:
         c = fit["coefficients"]
         ends = {"slope_first": float(fit["slope_first"]), "slope_last": float(fit["slope_last"])}
         shape = {"knots": x, "coefficients": c}
-        # antiderivative of each interval's cubic and its cumulative integral at the knots, once:
-        # integral() is called inside root searches
-        self._antiderivative = c / np.array([4.0, 3.0, 2.0, 1.0])[:, None]
-        h = np.diff(x)
-        self._cumulative = np.concatenate([[0.0], np.cumsum(self._primitive(np.arange(h.size), h))])
-        self._ends = ends
+        self._coefficients = c
+        self._ppoly = None  # scipy's piecewise polynomial of c, made at the first integral
         self.law = ScalarLaw(pchip_value, name=_law_name(name),
                              constants={**shape, "y_first": float(y[0]), "y_last": float(y[-1]), **ends})
         self.slope = ScalarLaw(pchip_slope, name=_law_name(name) + "_slope", constants={**shape, **ends})
@@ -80,26 +76,19 @@ class MonotoneCurve:
         return bool(np.all((q >= self.x[0]) & (q <= self.x[-1])))
 
     def integral(self, a: float, b: float) -> float:
-        """Integral of the curve from a to b (exact for the piecewise cubic; beyond the table, of
-        its straight continuation, as :attr:`law` evaluates it there)."""
-        return self._integral_to(float(b)) - self._integral_to(float(a))
+        """Integral of the curve from a to b (inside the table).
 
-    def _primitive(self, i, d):
-        """Integral of interval i's cubic from its left knot over d."""
-        c = self._antiderivative
-        return (((c[0, i] * d + c[1, i]) * d + c[2, i]) * d + c[3, i]) * d
+        scipy's ``PPoly.integrate`` of the coefficients, as the interpolator itself integrates (the
+        rest states stored in scenes were computed so, to the bit); the polynomial is made at the
+        first call with a != b, so a start that integrates nothing (the unloaded mount) loads no scipy.
+        """
+        if a == b:
+            return 0.0
+        if self._ppoly is None:
+            from scipy.interpolate import PPoly
 
-    def _integral_to(self, q: float) -> float:
-        """Integral of the curve from its first knot to q."""
-        x = self.x
-        if q < x[0]:
-            d = q - x[0]
-            return float(self.y[0] * d + 0.5 * self._ends["slope_first"] * d * d)
-        if q > x[-1]:
-            d = q - x[-1]
-            return float(self._cumulative[-1] + self.y[-1] * d + 0.5 * self._ends["slope_last"] * d * d)
-        i = int(np.clip(np.searchsorted(x, q) - 1, 0, x.size - 2))
-        return float(self._cumulative[i] + self._primitive(i, q - x[i]))
+            self._ppoly = PPoly(self._coefficients, self.x, extrapolate=True)  # once: called in root searches
+        return float(self._ppoly.integrate(a, b))
 
 
 def _pchip_coefficients(x: np.ndarray, y: np.ndarray) -> dict[str, object]:

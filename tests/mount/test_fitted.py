@@ -26,6 +26,7 @@ PROBE = textwrap.dedent("""
 
     p = load_mount("wang2005")
     fit = unsteady_friction_fit()
+    loaded = "scipy" in sys.modules  # before the integral below, which scipy's PPoly computes
     values = {
         "static_curve": p.static_curve.law.constants, "static_slope": p.static_curve.slope.constants,
         "piston_curve": p.piston_curve.law.constants,
@@ -33,7 +34,7 @@ PROBE = textwrap.dedent("""
         "piston_integral": {"v": p.piston_curve.integral(0.0, 9.5e-3)},
     }
     out = {f"{g}.{k}": np.asarray(v, float).tobytes().hex() for g, d in values.items() for k, v in d.items()}
-    print(json.dumps({"values": out, "scipy": "scipy" in sys.modules}))
+    print(json.dumps({"values": out, "scipy": loaded}))
 """)
 
 

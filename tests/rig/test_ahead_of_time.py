@@ -116,7 +116,10 @@ def test_without_a_c_compiler_the_static_test_runs_the_jit_engine_silently(lumpe
     monkeypatch.setenv(CACHE_ENV, str(tmp_path))
     monkeypatch.setenv("CC", str(tmp_path / "no-such-compiler"))
     monkeypatch.setattr(engine, "_GROUPS", {})  # a runner of its own, not the session's
-    model = load_model(lumped_path, fresh=True)
+    # a mount no other test builds an extension of (an extension this process imported stays)
+    own = tmp_path / "lumped_own.toml"
+    own.write_text(Path(lumped_path).read_text().replace('damping = "100 N*s/m"', 'damping = "101.25 N*s/m"'))
+    model = load_model(own, fresh=True)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         fallback = static_test(model, ahead_of_time=True)
