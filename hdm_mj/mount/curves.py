@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 import numpy as np
-from scipy.interpolate import PchipInterpolator
 
 from ..network.laws import ScalarLaw, table_interval
+from .fitted import fitted
 
 __all__ = ["MonotoneCurve", "pchip_value", "pchip_slope"]
 
@@ -42,6 +42,9 @@ class MonotoneCurve:
     ``law`` and ``slope`` are :class:`~hdm_mj.network.ScalarLaw` objects (scalars, arrays, numba
     kernels) on :func:`pchip_value` and :func:`pchip_slope`. Beyond the table the curve continues
     with its end slopes; callers that must not extrapolate check ``contains``.
+
+    The coefficients are scipy's (``PchipInterpolator``), set up once per table and kept in the
+    cache across processes (:mod:`~hdm_mj.mount.fitted`).
     """
 
     def __init__(self, x, y, *, name: str = "curve"):
@@ -54,10 +57,12 @@ class MonotoneCurve:
         if np.any(np.diff(x) <= 0):
             raise ValueError(f"{name}: abscissae must increase strictly")
         self.x, self.y, self.name = x, y, name
-        self._pchip = PchipInterpolator(x, y, extrapolate=True)  # built once: integral() is called in loops
-        dp = self._pchip.derivative()
-        ends = {"slope_first": float(dp(x[0])), "slope_last": float(dp(x[-1]))}
-        shape = {"knots": x, "coefficients": self._pchip.c}
+        fit = fitted("pchip", {"x": x, "y": y}, lambda: _pchip_coefficients(x, y))
+        c = fit["coefficients"]
+        ends = {"slope_first": float(fit["slope_first"]), "slope_last": float(fit["slope_last"])}
+        shape = {"knots": x, "coefficients": c}
+        self._coefficients = c
+        self._ppoly = None  # scipy's piecewise polynomial of c, made at the first integral
         self.law = ScalarLaw(pchip_value, name=_law_name(name),
                              constants={**shape, "y_first": float(y[0]), "y_last": float(y[-1]), **ends})
         self.slope = ScalarLaw(pchip_slope, name=_law_name(name) + "_slope", constants={**shape, **ends})
@@ -71,8 +76,28 @@ class MonotoneCurve:
         return bool(np.all((q >= self.x[0]) & (q <= self.x[-1])))
 
     def integral(self, a: float, b: float) -> float:
-        """Integral of the curve from a to b (inside the table)."""
-        return float(self._pchip.integrate(a, b))
+        """Integral of the curve from a to b (inside the table).
+
+        scipy's ``PPoly.integrate`` of the coefficients, as the interpolator itself integrates (the
+        rest states stored in scenes were computed so, to the bit); the polynomial is made at the
+        first call with a != b, so a start that integrates nothing (the unloaded mount) loads no scipy.
+        """
+        if a == b:
+            return 0.0
+        if self._ppoly is None:
+            from scipy.interpolate import PPoly
+
+            self._ppoly = PPoly(self._coefficients, self.x, extrapolate=True)  # once: called in root searches
+        return float(self._ppoly.integrate(a, b))
+
+
+def _pchip_coefficients(x: np.ndarray, y: np.ndarray) -> dict[str, object]:
+    """scipy's PCHIP of the table: coefficients (its ``PPoly.c`` layout) and the end slopes."""
+    from scipy.interpolate import PchipInterpolator
+
+    pchip = PchipInterpolator(x, y, extrapolate=True)
+    slope = pchip.derivative()
+    return {"coefficients": pchip.c, "slope_first": float(slope(x[0])), "slope_last": float(slope(x[-1]))}
 
 
 def _law_name(name: str) -> str:
