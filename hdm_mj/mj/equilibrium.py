@@ -19,6 +19,7 @@ import mujoco
 import numpy as np
 
 from ..errors import OutputError, ParameterError
+from ..textfiles import atomic_write
 from .spec import SceneError
 
 __all__ = ["Equilibrium", "solve_equilibrium", "store_in_spec", "write_equilibrium", "set_rest_act", "fmt"]
@@ -266,19 +267,12 @@ def write_equilibrium(path, eq: Equilibrium, *, out=None) -> Path:
 
 
 def _write_atomically(path: Path, text: str) -> None:
-    import os
-    import tempfile
-
+    """:func:`hdm_mj.textfiles.atomic_write`, a failure named as an :class:`OutputError`. The folder
+    must exist: a scene's meshes and mount files are found relative to it, so none is made."""
+    if not path.parent.is_dir():
+        raise OutputError(f"cannot write '{path}': no such folder '{path.parent}'")
     try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+        with atomic_write(path) as fh:
+            fh.write(text)
     except OSError as exc:
         raise OutputError(f"cannot write '{path}': {exc.strerror or exc} (folder '{path.parent}')") from None
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise

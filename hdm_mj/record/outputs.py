@@ -19,45 +19,17 @@ import datetime as _dt
 import hashlib
 import json
 import os
-import re
 import tempfile
-from contextlib import contextmanager
 from pathlib import Path
 
 from ..errors import OutputError
+from ..textfiles import TEMPORARY_NAME, atomic_write, temporary_path
 from .metadata import new_run_id, package_versions
 
-__all__ = ["OutputFolder", "atomic_write", "check_folder", "MANIFEST", "remove_stale_temporaries"]
+__all__ = ["OutputFolder", "atomic_write", "temporary_path", "check_folder", "MANIFEST", "remove_stale_temporaries"]
 
 MANIFEST = "manifest.json"
-_TEMP = re.compile(r"^\..+\.(?P<pid>\d+)\.(?:[A-Za-z0-9_]+\.)?tmp$")
-
-
-@contextmanager
-def atomic_write(path, mode: str = "w"):
-    """Write to a temporary file beside ``path`` and move it into place only on success."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.{os.getpid()}.", suffix=".tmp", dir=path.parent)
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; a result file is an ordinary file
-    try:
-        text = "b" not in mode  # results are UTF-8 whatever the locale (report.html declares it)
-        with os.fdopen(fd, mode, newline="" if text else None, encoding="utf-8" if text else None) as fh:
-            yield fh
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
-def temporary_path(path) -> Path:
-    """A temporary name beside ``path`` for writers that need a file name, not a handle (same
-    pattern as :func:`atomic_write`, so it is cleaned up if the process dies)."""
-    path = Path(path)
-    return path.with_name(f".{path.name}.{os.getpid()}.tmp")
+_TEMP = TEMPORARY_NAME
 
 
 def _alive(pid: int) -> bool:
