@@ -481,7 +481,8 @@ def bench_mount(name, model, freqs, costs):
 #: The default mount's steady state depends on its history: a start from rest releases air in its
 #: first periods, and the residual air (which does not redissolve, issue 12) stays, so at 1 mm
 #: above ~20 Hz LSODA from rest settles on an orbit whose |K*| differs from the rig's by 1.4-1.9e-4
-#: (checked with the rig's own RK4 from rest: 60 periods, period-to-period change below 1e-8),
+#: (checked with the rig's own RK4 from rest over 60 periods: the offset steady while the period-to-period
+#: change fell below 1e-8 up to 44 Hz, 1e-6 to 9e-6 at 70-100 Hz),
 #: and the two would not compute the same K*. From the same start they do.
 FROM_REST = "--from-rest" in sys.argv
 

@@ -66,8 +66,8 @@ __all__ = ["Engine", "CaseBatch", "EngineResult", "SETTLED", "UNSETTLED", "UNRES
            "DEFAULT_LANES"]
 
 #: lanes per group: enough to keep the stage loops vectorisable, few enough to fill at the tail.
-#: Each step of a group has a fixed cost besides its per-lane work (about 1 us: the entries of the
-#: stage loops, their alias checks and vector remainders); measured on the 80-case bench sweep, the
+#: Each step of a group has a fixed cost besides its per-lane work (about 1 us inferred from the
+#: figures that follow; presumably the stage loops' entries, alias checks and vector remainders); measured on the 80-case bench sweep, the
 #: 3-state lumped mount costs 124 ns per case-step at 16 lanes, 61 at 32, 57 at 64 (its scalar floor
 #: 57), the 19-state wang2005 812-844, 751-840 and 860-923 ns (the lanes' arrays leave L1 at 64)
 DEFAULT_LANES = 32
