@@ -132,16 +132,16 @@ def settled_period(model, batch, r, c, samples=64):
 
 def lsoda_case(model, f, X, rtol, orbit, start=None, *, max_periods=4000):
     """LSODA from ``start`` (default: the preload equilibrium at rest), period by period until K*
-    settles; returns (K*, periods, state at the end: a period boundary), K* NaN when the case spent
-    its CPU budget :data:`LSODA_BUDGET_S`."""
-    try:
-        return _lsoda_case(model, f, X, rtol, orbit, start, max_periods)
-    except OverBudget:
-        return complex(np.nan, np.nan), -1, None
-
-
-def _lsoda_case(model, f, X, rtol, orbit, start, max_periods):
+    settles; returns (K*, periods, state at the end: a period boundary, right-hand-side calls),
+    K* NaN when the case spent its CPU budget :data:`LSODA_BUDGET_S`."""
     rhs = DrivenRHS(model, f, X, PRELOAD, budget_s=LSODA_BUDGET_S)
+    try:
+        return (*_lsoda_case(rhs, model, f, X, rtol, orbit, start, max_periods), rhs.calls)
+    except OverBudget:
+        return complex(np.nan, np.nan), -1, None, rhs.calls
+
+
+def _lsoda_case(rhs, model, f, X, rtol, orbit, start, max_periods):
     D, Kscale, sysl = _scales(model, f, X, orbit)
     T = 1 / f
     atol = np.concatenate([rtol * D, [rtol * Kscale * T] * 2])
@@ -371,18 +371,21 @@ def floor_ns(model, settled, costs, *, samples=8) -> tuple[float, float, dict]:
 
 # -- the comparison ---------------------------------------------------------------------------
 def time_rig(model, F, A, rtol, reps=1):
-    """CPU seconds of whole sweeps (planning included) and of the engine alone, and the result."""
+    """CPU seconds of whole sweeps (planning included), of the engine alone and of the planning
+    alone (``harmonic_batch``), and the result."""
     sweep(model, F[:2], A[:1], [PRELOAD], rtol=rtol)  # compile outside the timing
-    whole, engine, res = [], [], None
+    whole, engine, planning, res = [], [], [], None
     for _ in range(reps):
         t0 = time.process_time()
         res = sweep(model, F, A, [PRELOAD], rtol=rtol)
         whole.append(time.process_time() - t0)
+        t0 = time.process_time()
         batch = harmonic_batch(model, res.freq_hz, res.amp_m, res.preload_n, rtol=rtol)
+        planning.append(time.process_time() - t0)
         t0 = time.process_time()
         engine_for(model).run(batch)
         engine.append(time.process_time() - t0)
-    return res, whole, engine
+    return res, whole, engine, planning
 
 
 def settled_orbits(model, res, rtol):
@@ -414,7 +417,7 @@ def bench_mount(name, model, freqs, costs):
     """The rig at the loosest of its tolerances, LSODA at the fastest of its, that keep |K*| within the target of the
     reference, then timed with the rig's runs interleaved between chunks of the baseline."""
     amps = np.array([0.1e-3, 1e-3])
-    tight, _, _ = time_rig(model, freqs, amps, 0.1 * TARGET_ERROR)
+    tight, _, _, _ = time_rig(model, freqs, amps, 0.1 * TARGET_ERROR)
     batch, start = settled_orbits(model, tight, 0.1 * TARGET_ERROR)
     orbits = [settled_period(model, batch, start, c) for c in range(tight.K.size)]
     ref = np.array([dop853_reference(model, f, a, x, o)[0]
@@ -424,18 +427,20 @@ def bench_mount(name, model, freqs, costs):
         err_rig = abs_error(res.K, ref)
         if err_rig <= TARGET_ERROR:
             break
-    rig_whole, rig_engine = [], []
+    rig_whole, rig_engine, rig_planning = [], [], []
     start_batch = harmonic_batch(model, res.freq_hz, res.amp_m, res.preload_n, rtol=rtol)
     runs = []
     for lrtol in LSODA_RTOLS:
-        lsoda_t, lsoda_K, periods, ends = [], [], [], []
+        lsoda_t, lsoda_K, periods, ends, calls = [], [], [], [], []
         for i, (f, a) in enumerate(zip(res.freq_hz, res.amp_m)):
             if i % 16 == 0:
-                _, w, e = time_rig(model, freqs, amps, rtol)
+                _, w, e, pl = time_rig(model, freqs, amps, rtol)
                 rig_whole += w
                 rig_engine += e
+                rig_planning += pl
             t0 = time.process_time()
-            K, p, z_end = lsoda_case(model, f, a, lrtol, orbits[i], None if FROM_REST else start_batch.x0[i])
+            K, p, z_end, n_calls = lsoda_case(model, f, a, lrtol, orbits[i], None if FROM_REST else start_batch.x0[i])
+            calls.append(n_calls)
             ends.append(z_end)
             lsoda_t.append(time.process_time() - t0)
             lsoda_K.append(K)
@@ -443,14 +448,14 @@ def bench_mount(name, model, freqs, costs):
         finished = np.isfinite(np.array(lsoda_K))
         own = own_orbit_references(model, res, ref, np.array(lsoda_K), ends, orbits)
         err = abs_error(np.where(finished, np.array(lsoda_K), own), own)  # over the finished cases
-        runs.append((lrtol, float(np.sum(lsoda_t)), err, finished, periods, own))
+        runs.append((lrtol, float(np.sum(lsoda_t)), err, finished, periods, own, int(np.sum(calls))))
         print(f"  (LSODA rtol {lrtol:g}: {np.sum(lsoda_t):.1f} s CPU, max error {err:.2e}, "
               f"{int((~finished).sum())} cases at the budget)", flush=True)
     # the baseline at its best: the fastest of the tolerances whose finished cases meet the target
     # (LSODA is not monotonic in its tolerance here: across the kinks of the cavitation and friction
     # laws a loose one can take longer than a tight one); if none meets it, the tightest, flagged
     good = [r for r in runs if r[2] <= TARGET_ERROR]
-    lrtol, t_lsoda, err_lsoda, finished, periods, own = min(good, key=lambda r: r[1]) if good else runs[-1]
+    lrtol, t_lsoda, err_lsoda, finished, periods, own, lsoda_calls = min(good, key=lambda r: r[1]) if good else runs[-1]
     t_rig, t_engine = float(np.median(rig_whole)), float(np.median(rig_engine))
     steps = res.info["steps"]
     ns_step = t_engine / steps * 1e9
@@ -473,7 +478,75 @@ def bench_mount(name, model, freqs, costs):
     print(f"  ns per case-step (engine)             : {ns_step:9.0f}; scalar floor {floor:.0f} ns ({ops:.0f} operations; "
           f"per evaluation {', '.join(f'{k} {v:.1f}' for k, v in sorted(calls.items())) or 'no costly calls'}); "
           f"ratio {ns_step / floor:.2f} (target <= 2)")
+    print_budget(model, start_batch, res, t_lsoda, lsoda_calls, t_rig, t_engine, float(np.median(rig_planning)),
+                 ns_step, floor)
     return t_lsoda / t_rig
+
+
+def stability_steps(model, freq_hz) -> np.ndarray:
+    """Fewest RK4 steps per period for which every moving pole of the mount linearised at the
+    preload is inside RK4's stability region (|R(h lambda)| <= 1): below it any RK4 run diverges."""
+    from hdm_mj.rig.linear import CONSERVED_POLE_RATIO, rk4_amplification
+
+    p = DrivenLinearSystem.from_linear_system(model.linearized(PRELOAD)).poles()
+    p = p[np.abs(p) > CONSERVED_POLE_RATIO * np.abs(p).max()]
+    n = np.ones(np.shape(freq_hz), np.int64)
+    while True:
+        bad = np.any(np.abs(rk4_amplification(p[None, :] / (freq_hz * n)[:, None])) > 1.0, axis=1)
+        if not bad.any():
+            return n
+        n[bad] += np.maximum(n[bad] // 64, 1)
+
+
+def linear_accurate_steps(model, freq_hz, target=TARGET_ERROR) -> np.ndarray:
+    """Fewest RK4 steps per period (at least :func:`stability_steps`) at which the mount's model
+    linearised at the preload, integrated by RK4, has its periodic K* within ``target`` of its exact
+    K* (computed for the discrete map, as the rig's planner does): what a run of the nonlinear mount
+    needs at least where it behaves like its linearisation (small amplitudes)."""
+    sysl = DrivenLinearSystem.from_linear_system(model.linearized(PRELOAD))
+    w = 2 * np.pi * np.asarray(freq_hz, float)
+    _, exact = sysl.response(w)
+    n = stability_steps(model, freq_hz).astype(float)
+    for _ in range(400):
+        _, K = sysl.rk4_response(w, 2 * np.pi / (w * n))
+        short = np.abs(K - exact) > target * np.abs(exact)
+        if not short.any():
+            break
+        n[short] = np.ceil(n[short] * 1.02)
+    return n
+
+
+def print_budget(model, batch, res, t_lsoda, lsoda_calls, t_rig, t_engine, t_planning, ns_step, floor):
+    """What a 1000x ratio asks of the rig, in steps per case at its measured cost per case-step,
+    against three counts of steps per case:
+    - the fewest the rig's certified schedule can take: two windows at each of the two levels the
+      plan gives every case (one window cannot show K settled, one level cannot estimate the step's
+      error), if every case settled at once;
+    - two periods at the fewest steps for which the mount's linearisation meets 1e-6 under RK4
+      (:func:`linear_accurate_steps`): any certified fixed-step RK4 result, even with a perfect
+      start and no estimate of its step's error;
+    - one period at RK4's stability limit (:func:`stability_steps`)."""
+    N = res.K.size
+    n0 = batch.steps_per_period.astype(float)
+    budget = t_lsoda / 1000 / N
+    planning, rest = t_planning / N, (t_rig - t_engine - t_planning) / N
+    allowed = (budget - planning - rest) / (ns_step * 1e-9)
+    fewest = float(np.mean(2 * n0 + 2 * 2 * n0))
+    taken = res.info["steps"] / N
+    two_linear = float(np.mean(2 * linear_accurate_steps(model, res.freq_hz)))
+    stable = float(np.mean(stability_steps(model, res.freq_hz)))
+    ratio_at = lambda steps, ns, over: t_lsoda / (N * (steps * ns * 1e-9 + over))  # noqa: E731
+    print(f"  what 1000x asks                       : LSODA {lsoda_calls / N:.0f} right-hand-side calls per case at "
+          f"{t_lsoda / max(lsoda_calls, 1) * 1e6:.1f} us each; 1000x leaves {budget * 1e6:.1f} us per case; the "
+          f"rig's planning takes {planning * 1e6:.1f} us and the rest of a sweep outside the engine {rest * 1e6:.1f} us, "
+          f"leaving {allowed:.0f} case-steps at {ns_step:.0f} ns")
+    print(f"  the rig's steps per case              : {taken:.0f} taken; the fewest its certified schedule can take "
+          f"(2 + 2 windows at its planned levels) {fewest:.0f}: {ratio_at(fewest, ns_step, planning + rest):.0f} x "
+          f"({ratio_at(fewest, ns_step, 0.0):.0f} x with free planning)")
+    print(f"  any certified RK4 run                 : two periods at the linearisation's 1e-6 step "
+          f"{two_linear:.0f} steps per case: {ratio_at(two_linear, ns_step, 0.0):.0f} x at {ns_step:.0f} ns, "
+          f"{ratio_at(two_linear, floor, 0.0):.0f} x at the {floor:.0f} ns floor, planning free; one period at RK4's "
+          f"stability limit alone {stable:.0f} steps")
 
 
 #: LSODA's start: the rig's (the linear model's periodic orbit with the conserved fluid volume of
