@@ -523,8 +523,9 @@ def print_budget(model, batch, res, t_lsoda, lsoda_calls, t_rig, t_engine, t_pla
       plan gives every case (one window cannot show K settled, one level cannot estimate the step's
       error), if every case settled at once;
     - two periods at the fewest steps for which the mount's linearisation meets 1e-6 under RK4
-      (:func:`linear_accurate_steps`): any certified fixed-step RK4 result, even with a perfect
-      start and no estimate of its step's error;
+      (:func:`linear_accurate_steps`): any fixed-step RK4 run started on the linearisation's
+      orbit, which misses the nonlinear one by more than 1e-6 in every case (printed), so one
+      window must correct the start before one can give K*; no estimate of the step's error;
     - one period at RK4's stability limit (:func:`stability_steps`)."""
     N = res.K.size
     n0 = batch.steps_per_period.astype(float)
@@ -535,6 +536,8 @@ def print_budget(model, batch, res, t_lsoda, lsoda_calls, t_rig, t_engine, t_pla
     taken = res.info["steps"] / N
     two_linear = float(np.mean(2 * linear_accurate_steps(model, res.freq_hz)))
     stable = float(np.mean(stability_steps(model, res.freq_hz)))
+    _, K_linear = DrivenLinearSystem.from_linear_system(model.linearized(PRELOAD)).response(2 * np.pi * res.freq_hz)
+    start_off = float(np.min(np.abs(K_linear - res.K) / np.abs(res.K)))
     ratio_at = lambda steps, ns, over: t_lsoda / (N * (steps * ns * 1e-9 + over))  # noqa: E731
     print(f"  what 1000x asks                       : LSODA {lsoda_calls / N:.0f} right-hand-side calls per case at "
           f"{t_lsoda / max(lsoda_calls, 1) * 1e6:.1f} us each; 1000x leaves {budget * 1e6:.1f} us per case; the "
@@ -543,10 +546,11 @@ def print_budget(model, batch, res, t_lsoda, lsoda_calls, t_rig, t_engine, t_pla
     print(f"  the rig's steps per case              : {taken:.0f} taken; the fewest its certified schedule can take "
           f"(2 + 2 windows at its planned levels) {fewest:.0f}: {ratio_at(fewest, ns_step, planning + rest):.0f} x "
           f"({ratio_at(fewest, ns_step, 0.0):.0f} x with free planning)")
-    print(f"  any certified RK4 run                 : two periods at the linearisation's 1e-6 step "
-          f"{two_linear:.0f} steps per case: {ratio_at(two_linear, ns_step, 0.0):.0f} x at {ns_step:.0f} ns, "
-          f"{ratio_at(two_linear, floor, 0.0):.0f} x at the {floor:.0f} ns floor, planning free; one period at RK4's "
-          f"stability limit alone {stable:.0f} steps")
+    print(f"  any fixed-step RK4 run                : the linearisation's K* misses the nonlinear K* by at least "
+          f"{start_off:.1e} in every case, so a run started on its orbit takes one window to correct the start and one "
+          f"to give K*: two periods at the linearisation's 1e-6 step, {two_linear:.0f} steps per case, give at most "
+          f"{ratio_at(two_linear, ns_step, 0.0):.0f} x at {ns_step:.0f} ns and {ratio_at(two_linear, floor, 0.0):.0f} x "
+          f"at the {floor:.0f} ns floor with free planning (one period at RK4's stability limit alone: {stable:.0f} steps)")
 
 
 #: LSODA's start: the rig's (the linear model's periodic orbit with the conserved fluid volume of
