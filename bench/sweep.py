@@ -543,7 +543,8 @@ def print_budget(model, batch, res, t_lsoda, lsoda_calls, t_rig, t_engine, t_pla
           f"{t_lsoda / max(lsoda_calls, 1) * 1e6:.1f} us each; 1000x leaves {budget * 1e6:.1f} us per case; the "
           f"rig's planning takes {planning * 1e6:.1f} us and the rest of a sweep outside the engine {rest * 1e6:.1f} us, "
           f"leaving {allowed:.0f} case-steps at {ns_step:.0f} ns")
-    print(f"  the rig's steps per case              : {taken:.0f} taken; the fewest its certified schedule can take "
+    print(f"  the rig's steps per case              : {taken:.0f} taken ({ratio_at(taken, ns_step, 0.0):.0f} x if nothing "
+          f"but the engine took time); the fewest its certified schedule can take "
           f"(2 + 2 windows at its planned levels) {fewest:.0f}: {ratio_at(fewest, ns_step, planning + rest):.0f} x "
           f"({ratio_at(fewest, ns_step, 0.0):.0f} x with free planning)")
     print(f"  any fixed-step RK4 run                : the linearisation's K* misses the nonlinear K* by at least "
