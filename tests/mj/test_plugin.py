@@ -25,10 +25,13 @@ BUNDLED = [("rig.xml", "harmonic"), ("quarter_powertrain.xml", "road"), ("quarte
            ("powertrain_idle.xml", "idle"), ("powertrain_idle.xml", "road"), ("powertrain_idle.xml", "tipin")]
 
 
-def plain_run(m, key: str, steps: int):
-    """A bare MuJoCo loop: keyframe, then mj_step (and mj_forward to read the new state's forces)."""
+def plain_run(m, key: str, steps: int, *, start=None):
+    """A bare MuJoCo loop: keyframe (its qpos and act replaced by ``start`` when given), then
+    mj_step (and mj_forward to read the new state's forces)."""
     d = mujoco.MjData(m)
     mujoco.mj_resetDataKeyframe(m, d, mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_KEY, key))
+    if start is not None:
+        d.qpos[:], d.act[:] = start
     mujoco.mj_forward(m, d)
     q, f = [d.qpos.copy()], [d.actuator_force.copy()]
     for _ in range(steps):
@@ -41,6 +44,7 @@ def plain_run(m, key: str, steps: int):
 
 def hdm_mj_run(path, key: str, steps: int):
     s = load_scene(path, excitation=key)
+    s.start = (s.data.qpos.copy(), s.data.act.copy())
     res = s.simulate(steps * s.model.opt.timestep)
     forces = np.column_stack([res.mounts[n]["force_mujoco"] * -1 if n in res.mounts else
                               res.actuators[n]["force"] * (-1 if res.roles[n] == "rubber" else 1)
@@ -62,14 +66,26 @@ def test_plugins_are_registered_on_the_fast_path():
 
 @pytest.mark.parametrize("scene, key", BUNDLED)
 def test_plain_mj_step_on_the_compiled_file_matches_load_scene(scene, key):
-    """MuJoCo's compiler on the file (its stored equilibrium) and a bare loop, against the loader's run."""
+    """MuJoCo's compiler on the file and a bare loop, against the loader's run, from the same start;
+    and the file's stored equilibrium is that start.
+
+    The loader solves the equilibrium again and starts from its own solution. On a CPU other than the
+    one that wrote the file's keyframe (numpy's and numba's arithmetic follow the CPU's instructions)
+    the two differ in the last bits (measured: 3.5e-18 m in qpos, 2e-23 in act), and a mount state at
+    rest next to a law's kink at zero flow carries such a difference far (the tip-in's track momentum:
+    7e-12 Pa s apart after 250 steps, 2.5e-6 of its largest value): so the run is compared from the
+    loader's start, bit-close, and the keyframe against that start separately."""
     path = os.path.join(SCENES, scene)
     steps = 250
     q, f, act, s = hdm_mj_run(path, key, steps)
-    q0, f0, act0 = plain_run(compile_model(path), key, steps)
+    m = compile_model(path)
+    q0, f0, act0 = plain_run(m, key, steps, start=s.start)
     assert_close(q, q0)
     assert_close(f, f0)
     np.testing.assert_allclose(act, act0, rtol=1e-12, atol=1e-300)
+    k = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_KEY, key)
+    assert np.abs(m.key_qpos[k] - s.start[0]).max() <= 1e-12
+    assert np.all(np.abs(m.key_act[k] - s.start[1]) <= 1e-12 * np.maximum(np.abs(s.start[1]), 1e-6))
     assert np.ptp(q) > 0 and s.model.nu  # something moved
 
 
