@@ -69,9 +69,9 @@ def test_plain_mj_step_on_the_compiled_file_matches_load_scene(scene, key):
     """MuJoCo's compiler on the file and a bare loop, against the loader's run, from the same start;
     and the file's stored equilibrium is that start.
 
-    The loader solves the equilibrium again and starts from its own solution. On a CPU other than the
-    one that wrote the file's keyframe (numpy's and numba's arithmetic follow the CPU's instructions)
-    the two differ in the last bits (measured: 3.5e-18 m in qpos, 2e-23 in act), and a mount state at
+    The loader solves the equilibrium again and starts from its own solution. On a machine other than
+    the one that wrote the file's keyframe (another CPU, whose instructions numpy's and numba's
+    arithmetic follow, or other builds of them) the two differ in the last bits (measured: 3.5e-18 m in qpos, 2e-23 in act), and a mount state at
     rest next to a law's kink at zero flow carries such a difference far (the tip-in's track momentum:
     7e-12 Pa s apart after 250 steps, 2.5e-6 of its largest value): so the run is compared from the
     loader's start, bit-close, and the keyframe against that start separately."""
