@@ -101,14 +101,18 @@ def test_scenes_start_at_static_equilibrium_with_the_fluid_at_rest(request, fixt
 @pytest.mark.parametrize("path", [os.path.join(SCENES, f) for f in sorted(os.listdir(SCENES)) if f.endswith(".xml")]
                          + [os.path.join(DATA, "quarter_lumped.xml"), os.path.join(DATA, "symmetric_box.xml")])
 def test_the_equilibrium_stored_in_each_scene_file_is_current(path):
-    """The file (what MuJoCo's own tools load) holds exactly what the loader solves."""
+    """The file (what MuJoCo's own tools load) holds what the loader solves, to the last bits: the
+    solve follows the machine's arithmetic (another CPU's instructions under numpy and numba, other
+    builds of them), and a file written on one machine differs from another's solve by up to 1.7e-13
+    relative (measured: quarter_powertrain, powertrain_idle); the loader itself warns of a stale
+    equilibrium beyond 1e-9 (``hdm_mj.mj.scene.STALE_TOL``)."""
     from hdm_mj.mj import compile_model
     from hdm_mj.mj.equilibrium import stored_equilibrium
 
     s = load_scene(path)
     q, act = stored_equilibrium(compile_model(path))
-    np.testing.assert_array_equal(q, s.equilibrium_qpos)
-    np.testing.assert_array_equal(act, s.equilibrium_act)
+    np.testing.assert_allclose(q, s.equilibrium_qpos, rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(act, s.equilibrium_act, rtol=1e-12, atol=1e-21)
 
 
 def test_idle_scene_loads_its_excitations_and_responds(idle_scene):
