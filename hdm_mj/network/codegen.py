@@ -109,8 +109,10 @@ def generate_source(es: EquationSet, ordered: list[Equation], outputs: list[VarK
         ids.assign(target, display_name(target))
     spell = _parameter_spelling(table, ids, literal)
 
+    inverse = _reciprocal_spelling(table, ids, literal)
+
     def code(e: Expr) -> str:
-        return render(e, ids.__getitem__, ids.__getitem__, param=spell)
+        return render(e, ids.__getitem__, ids.__getitem__, param=spell, reciprocal=inverse)
 
     writer = _Writer(es, computed, code, table, ids, literal)
     derivs = [substitute(d, resolve) for d in es.derivatives]
@@ -137,6 +139,23 @@ def _parameter_spelling(table: ParameterTable, ids: Identifiers, literal: bool):
         return ids[("parameter", key)]
 
     return spell
+
+
+def _reciprocal_spelling(table: ParameterTable, ids: Identifiers, literal: bool):
+    """How a division by a scalar parameter is written as a product (see ``expr.render``): by the
+    literal of its reciprocal (the double 1.0 / value, which repr writes exactly), or in the vector
+    form by ``(1.0 / local)``, the same double at run time; a zero keeps its division (1 / 0 has no
+    literal; both give inf or NaN in numba and raise in Python)."""
+    def inverse(key) -> str | None:
+        e = table.by_key[key]
+        if e.shape != ():
+            return None
+        if literal:
+            v = float(table.value_of(key))
+            return None if v == 0.0 else repr(1.0 / v)
+        return f"(1.0 / {ids[('parameter', key)]})"
+
+    return inverse
 
 
 def _parameter_read(table: ParameterTable, key) -> str:

@@ -92,3 +92,63 @@ def test_each_function_computes_only_what_it_returns():
     assert calls == []
     assert cn.derivatives(0.0, np.array([4.0])) == [1.0 - 6.0]
     assert calls == [2.0]
+
+
+def evaluate_with_reciprocals(e, env):
+    """:func:`evaluate`, but a division by a constant multiplies by the constant's reciprocal, as
+    the generated code does (see ``render(..., reciprocal=)``)."""
+    if isinstance(e, Quotient) and isinstance(e.right, Num) and e.right.value != 0:
+        return evaluate_with_reciprocals(e.left, env) * (1.0 / e.right.value)
+    if isinstance(e, (Var, Num)):
+        return evaluate(e, env)
+    if isinstance(e, Neg):
+        return -evaluate_with_reciprocals(e.operand, env)
+    if isinstance(e, Product):
+        return evaluate_with_reciprocals(e.left, env) * evaluate_with_reciprocals(e.right, env)
+    if isinstance(e, Quotient):
+        return evaluate_with_reciprocals(e.left, env) / evaluate_with_reciprocals(e.right, env)
+    if isinstance(e, Call):
+        return env["f"](*(evaluate_with_reciprocals(a, env) for a in e.args))
+    total = None
+    for sign, t in e.terms:
+        v = evaluate_with_reciprocals(t, env)
+        total = (v if sign > 0 else -v) if total is None else (total + v if sign > 0 else total - v)
+    return total
+
+
+@settings(max_examples=400, deadline=None)
+@given(e=expressions, values=st.lists(numbers, min_size=4, max_size=4))
+def test_division_by_a_constant_renders_as_a_product_with_its_reciprocal(e, values):
+    """A product costs a fraction of a division; the reciprocal is exact to the last bit as a
+    literal (repr round-trips), so the rendered text computes the reciprocal evaluator's bits."""
+    env = dict(zip("abcd", values)) | {"f": lambda p, q: p - 2.0 * q}
+    try:
+        want = evaluate_with_reciprocals(e, env)
+    except (ZeroDivisionError, OverflowError):
+        return
+    text = render(e, str, str, reciprocal=lambda key: None)
+    got = eval(text, {}, env)  # noqa: S307 - our own generated text
+    assert got == want or (math.isnan(got) and math.isnan(want))
+
+
+def test_a_zero_divisor_keeps_its_division():
+    """1 / 0 has no literal: the division stays (inf or NaN in numba, ZeroDivisionError in Python)."""
+    assert render(Quotient(Var("a"), Num(0.0)), str, str, reciprocal=lambda key: None) == "a / 0.0"
+    assert render(Quotient(Var("a"), Num(4.0)), str, str, reciprocal=lambda key: None) == "a * 0.25"
+    assert render(Quotient(Var("a"), Num(4.0)), str, str) == "a / 4.0"  # readable and plain renders keep it
+
+
+def test_the_default_mounts_kernel_divides_by_no_parameter():
+    """Its 24 divisions by compliances, inertances and resistances are products: by the reciprocal's
+    literal in the literal form, by ``(1.0 / name)`` of the parameter's local in the vector form (the
+    same double, so the same bits; over many lanes the division is loop-invariant)."""
+    import re
+
+    from hdm_mj.mount import load_model
+
+    literal = load_model("wang2005").compiled
+    assert " / " not in literal.source[literal.source.index("def kernel("):]
+    vector = literal.in_form(literal=False)
+    body = vector.source[vector.source.index("def kernel("):]
+    divisions = re.findall(r"\S+ / \S+", body)
+    assert divisions and all(re.fullmatch(r"\(1\.0 / \w+\)", d) for d in divisions), divisions
