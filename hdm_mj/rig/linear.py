@@ -25,7 +25,7 @@ import numpy as np
 
 from ..errors import ParameterError
 
-__all__ = ["DrivenLinearSystem", "rk4_amplification", "settle_time_constant", "CONSERVED_POLE_RATIO"]
+__all__ = ["DrivenLinearSystem", "HarmonicDrive", "rk4_amplification", "settle_time_constant", "CONSERVED_POLE_RATIO"]
 
 #: a pole this much smaller than the largest is a conserved mode (carries the mean, not the motion)
 CONSERVED_POLE_RATIO = 1e-9
@@ -94,13 +94,27 @@ class DrivenLinearSystem:
         V0, W0 = V[:, :k], W[:, :k]
         return (T @ V0) @ np.linalg.solve(W0.T @ V0, W0.T / np.diag(T)[None, :])
 
+    @cached_property
+    def _eye(self) -> np.ndarray:
+        return np.eye(self.n)
+
+    def held_state(self) -> np.ndarray:
+        """The state per unit deflection held constant: the moving modes settled (A z = -b_x on
+        them) and the conserved part following the piston (L^T z = L^T b_v), shape (n,)."""
+        return self._held_state.copy()
+
+    @cached_property
+    def _held_state(self) -> np.ndarray:
+        P = self._projector
+        return -np.linalg.solve(self.A - P, self.b_x) + P @ self.b_v
+
+    def harmonic(self, omega) -> HarmonicDrive:
+        """The system driven by x = e^{j w t} at each of the angular frequencies ``omega``."""
+        return HarmonicDrive(self, omega)
+
     def response(self, omega) -> tuple[np.ndarray, np.ndarray]:
         """Exact harmonic response to x = e^{j w t}: state amplitudes (W, n) and output (W,)."""
-        s = 1j * np.atleast_1d(np.asarray(omega, float))
-        b = s[:, None] * self.b_v + self.b_x
-        eye = np.eye(self.n)
-        Z = np.linalg.solve(s[:, None, None] * eye - self.A, b[..., None])[..., 0]
-        return Z, Z @ self.c + self.d_x + s * self.d_v
+        return self.harmonic(omega).exact()
 
     def rk4_response(self, omega, dt) -> tuple[np.ndarray, np.ndarray]:
         """The periodic response of fixed-step RK4 (inputs at t, t + dt/2, t + dt) to x = e^{j w t},
@@ -111,28 +125,83 @@ class DrivenLinearSystem:
     def rk4_orbit(self, omega, dt, steps_per_period=None):
         """:meth:`rk4_response` and, given the steps per period, :meth:`rk4_period_map` from one
         evaluation of the RK4 step maps: (Z, Y, M or None)."""
-        w = np.atleast_1d(np.asarray(omega, float))
-        h = np.broadcast_to(np.asarray(dt, float), w.shape)
-        R, G = _rk4_maps(self.A, self.b_x, self.b_v, w, h)
-        eye = np.eye(self.n)
-        Z = np.linalg.solve(np.exp(1j * w * h)[:, None, None] * eye - R, G[..., None])[..., 0]
-        M = None if steps_per_period is None else _matrix_powers(R.real, steps_per_period)
-        return Z, Z @ self.c + self.d_x + 1j * w * self.d_v, M
+        drive = self.harmonic(omega)
+        return drive.rk4(np.broadcast_to(np.asarray(dt, float), drive.omega.shape), steps_per_period)
 
     def rk4_period_map(self, omega, dt, steps_per_period) -> np.ndarray:
         """The linear part of RK4's map over whole periods, R(h A)^n per case: (W, n, n)."""
         return self.rk4_orbit(omega, dt, steps_per_period)[2]
 
 
+class HarmonicDrive:
+    """A :class:`DrivenLinearSystem` driven by x = e^{j w t} at the angular frequencies of a set of
+    cases: the drive vector b(s) = s b_v + b_x (s = j w) and the feedthrough s d_v are formed once,
+    for the exact response and for every RK4 step size tried (the step planning evaluates the RK4
+    response of the same cases several times, and at n = 3 states numpy's per-call cost, not the
+    arithmetic, is the time).
+
+    Every number is computed case by case (elementwise, or stacked products of each case's own
+    matrices and vectors, never a product over the case axis), so a case's results do not depend
+    on the cases evaluated beside it or on their number: :meth:`take` of a subset gives the same
+    bits as the whole set. (The output y = c z is a dot product per case for that reason: one
+    matrix-vector product over all cases lets BLAS round a case differently with its place in the
+    batch, as it did for the 19 states of wang2005.)
+    """
+
+    __slots__ = ("system", "omega", "s", "b", "feed")
+
+    def __init__(self, system: DrivenLinearSystem, omega):
+        self.system = system
+        self.omega = np.atleast_1d(np.asarray(omega, float))
+        self.s = 1j * self.omega
+        self.b = self.s[:, None] * system.b_v + system.b_x
+        self.feed = self.s * system.d_v
+
+    def take(self, index) -> HarmonicDrive:
+        """The drive of the cases ``index`` (an index array or mask), without recomputing it."""
+        part = object.__new__(HarmonicDrive)
+        part.system, part.omega, part.s, part.b, part.feed = (
+            self.system, self.omega[index], self.s[index], self.b[index], self.feed[index])
+        return part
+
+    def output(self, Z: np.ndarray) -> np.ndarray:
+        """y = c z + d_x + s d_v for state amplitudes Z (W, n), one dot product per case."""
+        sy = self.system
+        return (Z[:, None, :] @ sy.c)[:, 0] + sy.d_x + self.feed
+
+    def exact(self) -> tuple[np.ndarray, np.ndarray]:
+        """Exact harmonic response: state amplitudes (W, n) and output (W,)."""
+        sy = self.system
+        Z = np.linalg.solve(self.s[:, None, None] * sy._eye - sy.A, self.b[..., None])[..., 0]
+        return Z, self.output(Z)
+
+    def rk4(self, dt: np.ndarray, steps_per_period=None, *, output: bool = True):
+        """RK4's periodic response at steps ``dt`` (W,) (see :meth:`DrivenLinearSystem.rk4_orbit`):
+        (Z, Y or None without ``output``, M or None without ``steps_per_period``)."""
+        sy = self.system
+        w = self.omega
+        R, G = _rk4_maps(sy.A, sy._eye, self.b, w, dt)
+        # R is real: exp(j w h) I - R casts it to complex entry by entry, as R.astype(complex) would
+        Z = np.linalg.solve(np.exp(1j * w * dt)[:, None, None] * sy._eye - R, G[..., None])[..., 0]
+        M = None if steps_per_period is None else _matrix_powers(R, steps_per_period)
+        return Z, self.output(Z) if output else None, M
+
+
 def _matrix_powers(R: np.ndarray, steps) -> np.ndarray:
     """R[c]^steps[c] for every case c, by repeated squaring batched over the cases."""
-    k = np.broadcast_to(np.asarray(steps, np.int64), R.shape[:1]).copy()
-    power, out = R.copy(), np.broadcast_to(np.eye(R.shape[-1]), R.shape).copy()
-    while k.any():
-        odd = (k & 1).astype(bool)
-        out[odd] = out[odd] @ power[odd]
-        k >>= 1
-        if k.any():
+    k = np.broadcast_to(np.asarray(steps, np.int64), R.shape[:1])
+    out = np.broadcast_to(np.eye(R.shape[-1]), R.shape).copy()
+    levels = int(k.max()).bit_length() if k.size else 0
+    power = R
+    # bit by bit from the lowest: out <- out power where the bit is set, then power <- power^2
+    # (the same products, in the same order, for each case as one case alone)
+    for level in range(levels):
+        odd = ((k >> level) & 1).astype(bool)
+        if odd.all():
+            out = out @ power
+        elif odd.any():
+            out[odd] = out[odd] @ power[odd]
+        if level + 1 < levels:
             power = power @ power
     return out
 
@@ -143,24 +212,20 @@ def rk4_amplification(z) -> np.ndarray:
     return 1 + z * (1 + z / 2 * (1 + z / 3 * (1 + z / 4)))
 
 
-def _rk4_maps(A, b_x, b_v, w, h):
-    """One RK4 step of z' = A z + b(s) e^{j w t}: z_{k+1} = R z_k + G e^{j w t_k}, per case."""
-    n = A.shape[0]
+def _rk4_maps(A, eye, b, w, h):
+    """One RK4 step of z' = A z + b e^{j w t}: z_{k+1} = R z_k + G e^{j w t_k}, per case (R real)."""
     hA = h[:, None, None] * A
-    eye = np.eye(n)
     R = eye + hA @ (eye + hA / 2 @ (eye + hA / 3 @ (eye + hA / 4)))
-    s = 1j * w
-    b = s[:, None] * b_v + b_x
     half = np.exp(0.5j * w * h)[:, None]
     # the stages with z_k = 0: k1 = b, k2 = A h/2 k1 + b e^{jwh/2}, k3 = A h/2 k2 + b e^{jwh/2},
     # k4 = A h k3 + b e^{jwh}
     Ab = lambda v: np.einsum("ij,cj->ci", A, v)  # noqa: E731
-    k1 = b
-    k2 = 0.5 * h[:, None] * Ab(k1) + b * half
-    k3 = 0.5 * h[:, None] * Ab(k2) + b * half
-    k4 = h[:, None] * Ab(k3) + b * half * half
-    G = h[:, None] / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-    return R.astype(complex), G
+    h_half, b_half = 0.5 * h[:, None], b * half
+    k2 = h_half * Ab(b) + b_half
+    k3 = h_half * Ab(k2) + b_half
+    k4 = h[:, None] * Ab(k3) + b_half * half
+    G = h[:, None] / 6 * (b + 2 * k2 + 2 * k3 + k4)
+    return R, G
 
 
 def settle_time_constant(poles: np.ndarray) -> tuple[float, float]:

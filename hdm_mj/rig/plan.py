@@ -69,13 +69,15 @@ def _stable_steps(freq: np.ndarray, poles: np.ndarray) -> np.ndarray:
     n = np.full(freq.shape, MIN_STEPS_PER_PERIOD, np.int64)
     if poles.size == 0:
         return n
+    todo = np.arange(freq.size)  # the cases whose n may still grow: only they are checked again
     for _ in range(64):
-        h = 1.0 / (freq * n)
+        h = 1.0 / (freq[todo] * n[todo])
         z = h[:, None] * poles[None, :]
         bad = np.any(np.abs(rk4_amplification(z)) > np.exp(0.5 * z.real), axis=1)
         if not bad.any():
             return n
-        n[bad] = np.ceil(n[bad] * 1.25).astype(np.int64)
+        todo = todo[bad]
+        n[todo] = np.ceil(n[todo] * 1.25).astype(np.int64)
     return n
 
 
@@ -91,23 +93,34 @@ def plan_steps(freq_hz, system: DrivenLinearSystem, *, rtol: float = DEFAULT_RTO
     linear natural decay from the start to ``rtol``.
     """
     f = np.atleast_1d(np.asarray(freq_hz, float))
+    return _plan_steps(f, system.harmonic(2 * np.pi * f), rtol, min_steps_per_period, min_windows)
+
+
+def _plan_steps(f, drive, rtol, min_steps_per_period, min_windows) -> StepPlan:
     if not (rtol > 0 and math.isfinite(rtol)):
         raise ValueError(f"rtol = {rtol!r}: expected a finite relative tolerance > 0")
+    system = drive.system
     target = 0.9 * RESOLUTION_SHARE * rtol * RICHARDSON_DIVISOR / 15.0
-    w = 2 * np.pi * f
-    _, K_exact = system.response(w)
+    _, K_exact = drive.exact()
     stable = np.maximum(_stable_steps(f, _moving_poles(system)), min_steps_per_period)
     n = 2 * stable
     err = np.zeros(f.shape)
+    # a case's response depends on its own n only (see HarmonicDrive), so once its error meets the
+    # target it is final and only the cases still short are evaluated again
+    todo = np.arange(f.size)
     for _ in range(8):
-        _, K = system.rk4_response(w, 1.0 / (f * n))
-        err = np.abs(K - K_exact) / np.abs(K_exact)
-        short = err > target
+        part = drive if todo.size == f.size else drive.take(todo)
+        _, K, _ = part.rk4(1.0 / (f[todo] * n[todo]))
+        K_ref = K_exact[todo]
+        e = np.abs(K - K_ref) / np.abs(K_ref)
+        err[todo] = e
+        short = e > target
         if not short.any():
             break
+        todo, e = todo[short], e[short]
         # RK4's error falls as n^-4; aim a little beyond the target
-        grow = np.ceil(n[short] * 1.05 * (err[short] / target) ** 0.25).astype(np.int64)
-        n[short] = np.minimum(np.maximum(grow, n[short] + 1), MAX_STEPS_PER_PERIOD)
+        grow = np.ceil(n[todo] * 1.05 * (e / target) ** 0.25).astype(np.int64)
+        n[todo] = np.minimum(np.maximum(grow, n[todo] + 1), MAX_STEPS_PER_PERIOD)
     n0 = np.maximum(stable, (n + 1) // 2)
     slow, _ = settle_time_constant(system.poles())
     natural = np.ceil(math.log(1.0 / rtol) * slow * f).astype(np.int64) + 2
@@ -170,8 +183,10 @@ def plan_cases(system: DrivenLinearSystem, x_eq: np.ndarray, freq_hz, amp_m, *, 
     """
     f = np.atleast_1d(np.asarray(freq_hz, float))
     X = np.broadcast_to(np.asarray(amp_m, float), f.shape)
-    steps = plan_steps(f, system, rtol=rtol)
-    Z, _, M = system.rk4_orbit(2 * np.pi * f, steps.dt, steps.steps_per_period)
+    drive = system.harmonic(2 * np.pi * f)
+    steps = _plan_steps(f, drive, rtol, MIN_STEPS_PER_PERIOD, 2)
+    # a new evaluation at n0: the step planning's were at its 2 n0 levels
+    Z, _, M = drive.rk4(steps.dt, steps.steps_per_period, output=False)
     P = system.conserved_projector()
     H0, D = _newton_start(P, Z, M)
     if observers is not None and observers.any():
@@ -184,9 +199,7 @@ def _periodic_start(system, P, Z, x_eq, X):
     part is the response to the mean deflection d0 + X, the harmonic part that to -X cos w t at
     t = 0; every conserved quantity is then set back to its value at ``x_eq`` (at t = 0 the
     deflection is d0, as at the equilibrium)."""
-    # mean: A z = -b_x X on the moving modes; the conserved part follows the piston: L^T z = L^T b_v X
-    mean = -np.linalg.solve(system.A - P, system.b_x) + P @ system.b_v
-    x0 = x_eq[None, :] + X[:, None] * (mean[None, :] - Z.real)
+    x0 = x_eq[None, :] + X[:, None] * (system.held_state()[None, :] - Z.real)
     # one matrix-vector product per case (a stacked matmul): a single (n, N) product would let BLAS
     # round each case's start differently with the number of cases batched beside it
     return x0 - (P @ (x0 - x_eq[None, :])[:, :, None])[:, :, 0]
