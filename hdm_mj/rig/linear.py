@@ -25,7 +25,7 @@ import numpy as np
 
 from ..errors import ParameterError
 
-__all__ = ["DrivenLinearSystem", "HarmonicDrive", "rk4_amplification", "settle_time_constant", "CONSERVED_POLE_RATIO"]
+__all__ = ["DrivenLinearSystem", "HarmonicDrive", "matrix_powers", "rk4_amplification", "settle_time_constant", "CONSERVED_POLE_RATIO"]
 
 #: a pole this much smaller than the largest is a conserved mode (carries the mean, not the motion)
 CONSERVED_POLE_RATIO = 1e-9
@@ -97,6 +97,12 @@ class DrivenLinearSystem:
     @cached_property
     def _eye(self) -> np.ndarray:
         return np.eye(self.n)
+
+    @cached_property
+    def _complex(self) -> tuple[np.ndarray, np.ndarray]:
+        """(A, I) as complex: numpy would cast them, entry by entry and at each call, where they
+        meet complex operands (the same values; casting inside a broadcast is the slow part)."""
+        return self.A.astype(complex), self._eye.astype(complex)
 
     def held_state(self) -> np.ndarray:
         """The state per unit deflection held constant: the moving modes settled (A z = -b_x on
@@ -172,38 +178,57 @@ class HarmonicDrive:
     def exact(self) -> tuple[np.ndarray, np.ndarray]:
         """Exact harmonic response: state amplitudes (W, n) and output (W,)."""
         sy = self.system
-        Z = np.linalg.solve(self.s[:, None, None] * sy._eye - sy.A, self.b[..., None])[..., 0]
+        A_c, eye_c = sy._complex
+        Z = np.linalg.solve(self.s[:, None, None] * eye_c - A_c, self.b[..., None])[..., 0]
         return Z, self.output(Z)
 
     def rk4(self, dt: np.ndarray, steps_per_period=None, *, output: bool = True):
         """RK4's periodic response at steps ``dt`` (W,) (see :meth:`DrivenLinearSystem.rk4_orbit`):
         (Z, Y or None without ``output``, M or None without ``steps_per_period``)."""
-        sy = self.system
-        w = self.omega
-        R, G = _rk4_maps(sy.A, sy._eye, self.b, w, dt)
-        # R is real: exp(j w h) I - R casts it to complex entry by entry, as R.astype(complex) would
-        Z = np.linalg.solve(np.exp(1j * w * dt)[:, None, None] * sy._eye - R, G[..., None])[..., 0]
-        M = None if steps_per_period is None else _matrix_powers(R, steps_per_period)
+        Z, R = self.rk4_orbit_and_step_map(dt)
+        M = None if steps_per_period is None else matrix_powers(R, steps_per_period)
         return Z, self.output(Z) if output else None, M
 
+    def rk4_orbit_and_step_map(self, dt: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(Z, R): RK4's periodic state amplitudes at steps ``dt`` (W,) and the linear part R(h A)
+        of its step (real, (W, n, n)); R^n is the period map (:func:`matrix_powers`)."""
+        sy = self.system
+        w = self.omega
+        A_c, eye_c = sy._complex
+        R, G = _rk4_maps(sy.A, A_c, sy._eye, self.b, w, dt)
+        # R is real: exp(j w h) I - R casts it to complex entry by entry, as R.astype(complex) would
+        Z = np.linalg.solve(np.exp(1j * w * dt)[:, None, None] * eye_c - R, G[..., None])[..., 0]
+        return Z, R
 
-def _matrix_powers(R: np.ndarray, steps) -> np.ndarray:
-    """R[c]^steps[c] for every case c, by repeated squaring batched over the cases."""
+
+def matrix_powers(R: np.ndarray, steps) -> np.ndarray:
+    """R[c]^steps[c] for every case c, by repeated squaring batched over the cases.
+
+    Bit by bit from the lowest: out <- out power where the bit is set, then power <- power^2, so
+    each case gets the same products in the same order as alone. The cases are taken by falling
+    exponent, so those still squaring at a level are a leading slice and the others are left out.
+    """
     k = np.broadcast_to(np.asarray(steps, np.int64), R.shape[:1])
-    out = np.broadcast_to(np.eye(R.shape[-1]), R.shape).copy()
+    eye = np.broadcast_to(np.eye(R.shape[-1]), R.shape)
     levels = int(k.max()).bit_length() if k.size else 0
-    power = R
-    # bit by bit from the lowest: out <- out power where the bit is set, then power <- power^2
-    # (the same products, in the same order, for each case as one case alone)
-    for level in range(levels):
-        odd = ((k >> level) & 1).astype(bool)
-        if odd.all():
+    if levels == 0:
+        return eye.copy()
+    order = np.argsort(-k, kind="stable")
+    k = k[order]
+    shifted = k[None, :] >> np.arange(levels + 1)[:, None]
+    set_bits = [np.flatnonzero(b) for b in (shifted[:levels] & 1).astype(bool)]
+    live = np.count_nonzero(shifted[1:], axis=1)  # cases still squaring after each level
+    out, power = eye.copy(), R[order]
+    for level, sel in enumerate(set_bits):
+        if sel.size == out.shape[0]:
             out = out @ power
-        elif odd.any():
-            out[odd] = out[odd] @ power[odd]
-        if level + 1 < levels:
-            power = power @ power
-    return out
+        elif sel.size:
+            out[sel] = out[sel] @ power[sel]
+        if live[level]:
+            power = power[:live[level]] @ power[:live[level]]
+    result = np.empty_like(out)
+    result[order] = out
+    return result
 
 
 def rk4_amplification(z) -> np.ndarray:
@@ -212,14 +237,14 @@ def rk4_amplification(z) -> np.ndarray:
     return 1 + z * (1 + z / 2 * (1 + z / 3 * (1 + z / 4)))
 
 
-def _rk4_maps(A, eye, b, w, h):
+def _rk4_maps(A, A_c, eye, b, w, h):
     """One RK4 step of z' = A z + b e^{j w t}: z_{k+1} = R z_k + G e^{j w t_k}, per case (R real)."""
     hA = h[:, None, None] * A
     R = eye + hA @ (eye + hA / 2 @ (eye + hA / 3 @ (eye + hA / 4)))
     half = np.exp(0.5j * w * h)[:, None]
     # the stages with z_k = 0: k1 = b, k2 = A h/2 k1 + b e^{jwh/2}, k3 = A h/2 k2 + b e^{jwh/2},
     # k4 = A h k3 + b e^{jwh}
-    Ab = lambda v: np.einsum("ij,cj->ci", A, v)  # noqa: E731
+    Ab = lambda v: np.einsum("ij,cj->ci", A_c, v)  # noqa: E731
     h_half, b_half = 0.5 * h[:, None], b * half
     k2 = h_half * Ab(b) + b_half
     k3 = h_half * Ab(k2) + b_half

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .lanes import RESOLUTION_SHARE, RICHARDSON_DIVISOR
-from .linear import CONSERVED_POLE_RATIO, DrivenLinearSystem, rk4_amplification, settle_time_constant
+from .linear import CONSERVED_POLE_RATIO, DrivenLinearSystem, matrix_powers, rk4_amplification, settle_time_constant
 
 __all__ = ["StepPlan", "CasePlan", "FixedSettlingPlan", "plan_steps", "plan_cases", "fixed_settling_plan",
            "settle_time_constant", "periodic_start", "DEFAULT_N_TAU",
@@ -93,28 +93,46 @@ def plan_steps(freq_hz, system: DrivenLinearSystem, *, rtol: float = DEFAULT_RTO
     linear natural decay from the start to ``rtol``.
     """
     f = np.atleast_1d(np.asarray(freq_hz, float))
-    return _plan_steps(f, system.harmonic(2 * np.pi * f), rtol, min_steps_per_period, min_windows)
+    return _plan_steps(f, system.harmonic(2 * np.pi * f), rtol, min_steps_per_period, min_windows)[0]
 
 
-def _plan_steps(f, drive, rtol, min_steps_per_period, min_windows) -> StepPlan:
+def _plan_steps(f, drive, rtol, min_steps_per_period, min_windows, *, orbit: bool = False):
+    """(StepPlan, and with ``orbit`` the RK4 orbit Z and step map R of each case at its n0)."""
     if not (rtol > 0 and math.isfinite(rtol)):
         raise ValueError(f"rtol = {rtol!r}: expected a finite relative tolerance > 0")
     system = drive.system
     target = 0.9 * RESOLUTION_SHARE * rtol * RICHARDSON_DIVISOR / 15.0
     _, K_exact = drive.exact()
+    size_exact = np.abs(K_exact)
     stable = np.maximum(_stable_steps(f, _moving_poles(system)), min_steps_per_period)
     n = 2 * stable
     err = np.zeros(f.shape)
+    Z0 = R0 = None
+    if orbit:
+        Z0, R0 = np.empty((f.size, system.n), complex), np.empty((f.size, system.n, system.n))
+        at_n0 = np.zeros(f.shape, bool)  # Z0, R0 hold the case's orbit at its final n0
     # a case's response depends on its own n only (see HarmonicDrive), so once its error meets the
     # target it is final and only the cases still short are evaluated again
     todo = np.arange(f.size)
     for _ in range(8):
         part = drive if todo.size == f.size else drive.take(todo)
-        _, K, _ = part.rk4(1.0 / (f[todo] * n[todo]))
-        K_ref = K_exact[todo]
-        e = np.abs(K - K_ref) / np.abs(K_ref)
+        dt = 1.0 / (f[todo] * n[todo])
+        if orbit:
+            # with each case's n, its n0 should n be final (the orbit at n0 that plan_cases needs),
+            # in the same call: at n = 3 states numpy's per-call cost is most of the time
+            n0 = np.maximum(stable[todo], (n[todo] + 1) // 2)
+            m = todo.size
+            Z, R = part.take(np.concatenate([np.arange(m), np.arange(m)])).rk4_orbit_and_step_map(
+                np.concatenate([dt, 1.0 / (f[todo] * n0)]))
+            K = part.output(Z[:m])
+        else:
+            _, K, _ = part.rk4(dt)
+        e = np.abs(K - K_exact[todo]) / size_exact[todo]
         err[todo] = e
         short = e > target
+        if orbit:
+            final = todo[~short]
+            Z0[final], R0[final], at_n0[final] = Z[m:][~short], R[m:][~short], True
         if not short.any():
             break
         todo, e = todo[short], e[short]
@@ -124,8 +142,12 @@ def _plan_steps(f, drive, rtol, min_steps_per_period, min_windows) -> StepPlan:
     n0 = np.maximum(stable, (n + 1) // 2)
     slow, _ = settle_time_constant(system.poles())
     natural = np.ceil(math.log(1.0 / rtol) * slow * f).astype(np.int64) + 2
-    return StepPlan(1.0 / (f * n0), n0, np.full(f.shape, min_windows, np.int64),
-                    np.maximum(natural, min_windows + 1), err, np.exp(-1.0 / (f * slow)) if slow > 0 else np.zeros(f.shape))
+    steps = StepPlan(1.0 / (f * n0), n0, np.full(f.shape, min_windows, np.int64), np.maximum(natural, min_windows + 1),
+                     err, np.exp(-1.0 / (f * slow)) if slow > 0 else np.zeros(f.shape))
+    if orbit and not at_n0.all():  # still short after the last growth
+        rest = np.flatnonzero(~at_n0)
+        Z0[rest], R0[rest] = drive.take(rest).rk4_orbit_and_step_map(steps.dt[rest])
+    return steps, Z0, R0
 
 
 @dataclass(frozen=True)
@@ -183,14 +205,23 @@ def plan_cases(system: DrivenLinearSystem, x_eq: np.ndarray, freq_hz, amp_m, *, 
     """
     f = np.atleast_1d(np.asarray(freq_hz, float))
     X = np.broadcast_to(np.asarray(amp_m, float), f.shape)
-    drive = system.harmonic(2 * np.pi * f)
-    steps = _plan_steps(f, drive, rtol, MIN_STEPS_PER_PERIOD, 2)
-    # a new evaluation at n0: the step planning's were at its 2 n0 levels
-    Z, _, M = drive.rk4(steps.dt, steps.steps_per_period, output=False)
+    # a case's plan is a function of its frequency alone (its amplitude only scales its start, and
+    # no case's numbers depend on the cases planned beside it): a frequency that several cases
+    # share (a sweep's amplitudes) is planned once
+    f_plan, shared = np.unique(f, return_inverse=True)
+    if f_plan.size == f.size:
+        f_plan, shared = f, None
+    drive = system.harmonic(2 * np.pi * f_plan)
+    steps, Z, R = _plan_steps(f_plan, drive, rtol, MIN_STEPS_PER_PERIOD, 2, orbit=True)
+    M = matrix_powers(R, steps.steps_per_period)
     P = system.conserved_projector()
     H0, D = _newton_start(P, Z, M)
     if observers is not None and observers.any():
         H0[:, observers, :], H0[:, :, observers], D[:, observers] = 0.0, 0.0, 0.0
+    if shared is not None:
+        shared = shared.reshape(f.shape)
+        steps = StepPlan(*(getattr(steps, k)[shared] for k in StepPlan.__dataclass_fields__))
+        Z, H0, D = Z[shared], H0[shared], D[shared]
     return CasePlan(steps, _periodic_start(system, P, Z, x_eq, X), H0, D)
 
 

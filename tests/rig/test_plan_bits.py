@@ -107,9 +107,9 @@ def test_matrix_powers_are_mains_repeated_squaring():
     R = np.eye(4) + 0.05 * rng.standard_normal((40, 4, 4))
     R *= 0.9995 / np.abs(np.linalg.eigvals(R)).max(axis=1)[:, None, None]  # no overflow at 5000 steps
     steps = np.concatenate([[0, 1, 2, 3, 4, 1023, 1024, 4437], rng.integers(0, 5000, 32)])
-    np.testing.assert_array_equal(linear._matrix_powers(R, steps), plan_frozen._matrix_powers(R, steps))
-    np.testing.assert_array_equal(linear._matrix_powers(R[:3], 0), np.broadcast_to(np.eye(4), (3, 4, 4)))
-    np.testing.assert_array_equal(linear._matrix_powers(R[5:6], steps[5:6]), plan_frozen._matrix_powers(R[5:6], steps[5:6]))
+    np.testing.assert_array_equal(linear.matrix_powers(R, steps), plan_frozen._matrix_powers(R, steps))
+    np.testing.assert_array_equal(linear.matrix_powers(R[:3], 0), np.broadcast_to(np.eye(4), (3, 4, 4)))
+    np.testing.assert_array_equal(linear.matrix_powers(R[5:6], steps[5:6]), plan_frozen._matrix_powers(R[5:6], steps[5:6]))
 
 
 def test_harmonic_batch_is_the_same_on_any_number_of_threads(wang):
