@@ -52,6 +52,7 @@ def _assert_same(got, want, what):
 
 @pytest.mark.parametrize("mount, preload, rtol", [
     ("lumped_model", 800.0, 1e-5), ("lumped_model", 0.0, 1e-7),
+    ("lumped_model", 800.0, 1e-13),  # beyond RK4's rounding floor: cases still short after the search
     ("wang", 800.0, 1e-5), ("wang", 300.0, 3e-7),
     ("free_decoupler", 800.0, 1e-5),
 ])
