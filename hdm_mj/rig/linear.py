@@ -114,6 +114,14 @@ class DrivenLinearSystem:
         P = self._projector
         return -np.linalg.solve(self.A - P, self.b_x) + P @ self.b_v
 
+    def settle_time_constants(self) -> tuple[float, float]:
+        """:func:`settle_time_constant` of the poles (computed once)."""
+        return self._settle
+
+    @cached_property
+    def _settle(self) -> tuple[float, float]:
+        return settle_time_constant(self._poles)
+
     def harmonic(self, omega) -> HarmonicDrive:
         """The system driven by x = e^{j w t} at each of the angular frequencies ``omega``."""
         return HarmonicDrive(self, omega)
@@ -205,14 +213,24 @@ def matrix_powers(R: np.ndarray, steps) -> np.ndarray:
     """R[c]^steps[c] for every case c, by repeated squaring batched over the cases.
 
     Bit by bit from the lowest: out <- out power where the bit is set, then power <- power^2, so
-    each case gets the same products in the same order as alone. The cases are taken by falling
-    exponent, so those still squaring at a level are a leading slice and the others are left out.
+    each case gets the same products in the same order as alone. Small matrices multiply all cases
+    at each bit and keep the product where it is set (numpy's per-call cost is the time there);
+    larger ones multiply only those cases, taken by falling exponent so that the cases still
+    squaring are a leading slice.
     """
     k = np.broadcast_to(np.asarray(steps, np.int64), R.shape[:1])
     eye = np.broadcast_to(np.eye(R.shape[-1]), R.shape)
     levels = int(k.max()).bit_length() if k.size else 0
     if levels == 0:
         return eye.copy()
+    if R.shape[-1] <= _SMALL_POWERS:
+        bits = ((k[None, :] >> np.arange(levels)[:, None]) & 1).astype(bool)[:, :, None, None]
+        out, power = eye, R
+        for level in range(levels):
+            out = np.where(bits[level], out @ power, out)
+            if level + 1 < levels:
+                power = power @ power
+        return out
     order = np.argsort(-k, kind="stable")
     k = k[order]
     shifted = k[None, :] >> np.arange(levels + 1)[:, None]
@@ -229,6 +247,10 @@ def matrix_powers(R: np.ndarray, steps) -> np.ndarray:
     result = np.empty_like(out)
     result[order] = out
     return result
+
+
+#: up to this many states matrix_powers multiplies every case at every bit
+_SMALL_POWERS = 8
 
 
 def rk4_amplification(z) -> np.ndarray:

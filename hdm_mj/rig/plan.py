@@ -64,21 +64,52 @@ def _moving_poles(system: DrivenLinearSystem) -> np.ndarray:
     return p[np.abs(p) > CONSERVED_POLE_RATIO * np.abs(p).max()] if p.size else p
 
 
+#: the step counts per period the stability search tries, in order (32, then each 1.25 times the
+#: last, rounded up), and the count it gives a case none of the first 64 suits
+_TRIED = [MIN_STEPS_PER_PERIOD]
+for _ in range(64):
+    _TRIED.append(math.ceil(_TRIED[-1] * 1.25))
+_TRIED = np.array(_TRIED, np.int64)
+
+
 def _stable_steps(freq: np.ndarray, poles: np.ndarray) -> np.ndarray:
-    """Fewest steps per period with |R(h lambda)| <= |exp(h lambda)|^(1/2) on every pole."""
+    """Fewest steps per period with |R(h lambda)| <= |exp(h lambda)|^(1/2) on every pole: of the
+    counts in :data:`_TRIED`, the first that suits every pole.
+
+    The counts are tried a few at a time (2, then 4, 8, ...) for the cases not yet placed, on the
+    two fastest poles first (they decide most tries); the others are checked only where those
+    pass, and only at each case's first such count until one suits all. Each check is the same
+    arithmetic on the same numbers as trying the counts one by one on all poles.
+    """
     n = np.full(freq.shape, MIN_STEPS_PER_PERIOD, np.int64)
     if poles.size == 0:
         return n
-    todo = np.arange(freq.size)  # the cases whose n may still grow: only they are checked again
-    for _ in range(64):
-        h = 1.0 / (freq[todo] * n[todo])
-        z = h[:, None] * poles[None, :]
-        bad = np.any(np.abs(rk4_amplification(z)) > np.exp(0.5 * z.real), axis=1)
-        if not bad.any():
-            return n
-        todo = todo[bad]
-        n[todo] = np.ceil(n[todo] * 1.25).astype(np.int64)
+    order = np.argsort(-np.abs(poles), kind="stable")
+    lead, rest = poles[order[:2]], poles[order[2:]]
+    todo, k0, width = np.arange(freq.size), 0, 2
+    while todo.size and k0 < 64:
+        tried = _TRIED[k0:min(k0 + width, 64)]
+        h = 1.0 / (freq[todo][:, None] * tried[None, :])
+        ok = ~_unstable(h, lead)
+        first = np.where(ok.any(axis=1), ok.argmax(axis=1), -1)
+        # each case's first count the lead poles suit, checked on the others: where they fail, its next
+        pending = np.flatnonzero(first >= 0) if rest.size else first[:0]
+        while pending.size:
+            pending = pending[_unstable(h[pending, first[pending]], rest)]
+            ok[pending, first[pending]] = False
+            first[pending] = np.where(ok[pending].any(axis=1), ok[pending].argmax(axis=1), -1)
+            pending = pending[first[pending] >= 0]
+        placed = first >= 0
+        n[todo[placed]] = tried[first[placed]]
+        todo, k0, width = todo[~placed], k0 + tried.size, 2 * width
+    n[todo] = _TRIED[64]
     return n
+
+
+def _unstable(h: np.ndarray, poles: np.ndarray) -> np.ndarray:
+    """Whether |R(h lambda)| > |exp(h lambda)|^(1/2) on any of ``poles``, for each step in ``h``."""
+    z = h[..., None] * poles
+    return np.any(np.abs(rk4_amplification(z)) > np.exp(0.5 * z.real), axis=-1)
 
 
 def plan_steps(freq_hz, system: DrivenLinearSystem, *, rtol: float = DEFAULT_RTOL,
@@ -140,7 +171,7 @@ def _plan_steps(f, drive, rtol, min_steps_per_period, min_windows, *, orbit: boo
         grow = np.ceil(n[todo] * 1.05 * (e / target) ** 0.25).astype(np.int64)
         n[todo] = np.minimum(np.maximum(grow, n[todo] + 1), MAX_STEPS_PER_PERIOD)
     n0 = np.maximum(stable, (n + 1) // 2)
-    slow, _ = settle_time_constant(system.poles())
+    slow, _ = system.settle_time_constants()
     natural = np.ceil(math.log(1.0 / rtol) * slow * f).astype(np.int64) + 2
     steps = StepPlan(1.0 / (f * n0), n0, np.full(f.shape, min_windows, np.int64), np.maximum(natural, min_windows + 1),
                      err, np.exp(-1.0 / (f * slow)) if slow > 0 else np.zeros(f.shape))

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from hdm_mj.mount import load_model
-from hdm_mj.rig import linear
+from hdm_mj.rig import linear, plan
 from hdm_mj.rig.harmonic import engine_for, harmonic_batch, operating_point
 from hdm_mj.rig.plan import plan_cases, plan_steps
 
@@ -102,15 +102,33 @@ def test_plan_steps_options_keep_mains_plan(wang):
             assert np.array_equal(getattr(got, k)[i:i + 1], w), f"case {i}: field {k}"
 
 
-def test_matrix_powers_are_mains_repeated_squaring():
+@pytest.mark.parametrize("n", [4, 12])  # both of matrix_powers' ways (all cases per bit, or the set ones)
+def test_matrix_powers_are_mains_repeated_squaring(n):
     """Any exponents, 0 and 1 included, one case or many, against main's loop."""
     rng = np.random.default_rng(3)
-    R = np.eye(4) + 0.05 * rng.standard_normal((40, 4, 4))
+    R = np.eye(n) + 0.05 * rng.standard_normal((40, n, n))
     R *= 0.9995 / np.abs(np.linalg.eigvals(R)).max(axis=1)[:, None, None]  # no overflow at 5000 steps
     steps = np.concatenate([[0, 1, 2, 3, 4, 1023, 1024, 4437], rng.integers(0, 5000, 32)])
     np.testing.assert_array_equal(linear.matrix_powers(R, steps), plan_frozen._matrix_powers(R, steps))
-    np.testing.assert_array_equal(linear.matrix_powers(R[:3], 0), np.broadcast_to(np.eye(4), (3, 4, 4)))
+    np.testing.assert_array_equal(linear.matrix_powers(R[:3], 0), np.broadcast_to(np.eye(n), (3, n, n)))
     np.testing.assert_array_equal(linear.matrix_powers(R[5:6], steps[5:6]), plan_frozen._matrix_powers(R[5:6], steps[5:6]))
+
+
+def test_stable_steps_are_mains_search():
+    """Fast, lightly damped and conjugate poles over 10 uHz-10 kHz, a real pole slower than the
+    fastest pair but limiting first (the two fastest, checked first, pass where it fails): cases
+    placed at the first try, after tens of tries, and none suited within the 64 tries (main's
+    count after its last growth)."""
+    rng = np.random.default_rng(5)
+    slow = -rng.uniform(1, 50, 6) + 1j * rng.uniform(0, 3000, 6)
+    poles = np.concatenate([slow, slow.conj(), [-8.5e4, -2.0 + 9e4j, -2.0 - 9e4j, -0.3]])
+    f = np.geomspace(1e-5, 1e4, 157)
+    got = plan._stable_steps(f, poles)
+    want = plan_frozen._stable_steps(f, poles)
+    np.testing.assert_array_equal(got, want)
+    assert got.min() == 32 and got.max() == plan._TRIED[64]
+    for part in (poles[:1], poles[:2], np.array([], complex)):
+        np.testing.assert_array_equal(plan._stable_steps(f, part), plan_frozen._stable_steps(f, part))
 
 
 def test_harmonic_batch_is_the_same_on_any_number_of_threads(wang):
