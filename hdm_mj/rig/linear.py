@@ -178,10 +178,11 @@ class HarmonicDrive:
             self.system, self.omega[index], self.s[index], self.b[index], self.feed[index])
         return part
 
-    def output(self, Z: np.ndarray) -> np.ndarray:
-        """y = c z + d_x + s d_v for state amplitudes Z (W, n), one dot product per case."""
+    def output(self, Z: np.ndarray, *, first: int | None = None) -> np.ndarray:
+        """y = c z + d_x + s d_v for state amplitudes Z (W, n), one dot product per case (of the
+        ``first`` cases only, given)."""
         sy = self.system
-        return (Z[:, None, :] @ sy.c)[:, 0] + sy.d_x + self.feed
+        return (Z[:, None, :] @ sy.c)[:, 0] + sy.d_x + (self.feed if first is None else self.feed[:first])
 
     def exact(self) -> tuple[np.ndarray, np.ndarray]:
         """Exact harmonic response: state amplitudes (W, n) and output (W,)."""

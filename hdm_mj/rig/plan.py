@@ -137,36 +137,39 @@ def _plan_steps(f, drive, rtol, min_steps_per_period, min_windows, *, orbit: boo
     size_exact = np.abs(K_exact)
     stable = np.maximum(_stable_steps(f, _moving_poles(system)), min_steps_per_period)
     n = 2 * stable
-    err = np.zeros(f.shape)
     Z0 = R0 = None
     if orbit:
         Z0, R0 = np.empty((f.size, system.n), complex), np.empty((f.size, system.n, system.n))
         at_n0 = np.zeros(f.shape, bool)  # Z0, R0 hold the case's orbit at its final n0
     # a case's response depends on its own n only (see HarmonicDrive), so once its error meets the
     # target it is final and only the cases still short are evaluated again
-    todo = np.arange(f.size)
+    todo = None  # None: every case (no gathers on the first pass)
     for _ in range(8):
-        part = drive if todo.size == f.size else drive.take(todo)
-        dt = 1.0 / (f[todo] * n[todo])
+        f_t, n_t = (f, n) if todo is None else (f[todo], n[todo])
+        dt = 1.0 / (f_t * n_t)
         if orbit:
-            # with each case's n, its n0 should n be final (the orbit at n0 that plan_cases needs),
+            # with each case's n its n0, should n be final (the orbit at n0 that plan_cases needs),
             # in the same call: at n = 3 states numpy's per-call cost is most of the time
-            n0 = np.maximum(stable[todo], (n[todo] + 1) // 2)
-            m = todo.size
-            Z, R = part.take(np.concatenate([np.arange(m), np.arange(m)])).rk4_orbit_and_step_map(
-                np.concatenate([dt, 1.0 / (f[todo] * n0)]))
-            K = part.output(Z[:m])
+            m = f_t.size
+            pair = drive.take(np.tile(np.arange(m) if todo is None else todo, 2))
+            n0 = np.maximum(stable if todo is None else stable[todo], (n_t + 1) // 2)
+            Z, R = pair.rk4_orbit_and_step_map(np.concatenate([dt, 1.0 / (f_t * n0)]))
+            K = pair.output(Z[:m], first=m)
         else:
-            _, K, _ = part.rk4(dt)
-        e = np.abs(K - K_exact[todo]) / size_exact[todo]
-        err[todo] = e
+            _, K, _ = (drive if todo is None else drive.take(todo)).rk4(dt)
+        if todo is None:
+            err = e = np.abs(K - K_exact) / size_exact
+        else:
+            e = np.abs(K - K_exact[todo]) / size_exact[todo]
+            err[todo] = e
         short = e > target
         if orbit:
-            final = todo[~short]
-            Z0[final], R0[final], at_n0[final] = Z[m:][~short], R[m:][~short], True
+            done = ~short
+            final = np.flatnonzero(done) if todo is None else todo[done]
+            Z0[final], R0[final], at_n0[final] = Z[m:][done], R[m:][done], True
         if not short.any():
             break
-        todo, e = todo[short], e[short]
+        todo, e = np.flatnonzero(short) if todo is None else todo[short], e[short]
         # RK4's error falls as n^-4; aim a little beyond the target
         grow = np.ceil(n[todo] * 1.05 * (e / target) ** 0.25).astype(np.int64)
         n[todo] = np.minimum(np.maximum(grow, n[todo] + 1), MAX_STEPS_PER_PERIOD)
