@@ -77,10 +77,9 @@ def harmonic_batch(model: MountModel, F, A, P, *, rtol: float, workers: int = 1)
     on the cases planned beside it, so the batch is the same bit for bit): on two cores the
     planning of the 1000-case sweep of wang2005 is about an eighth of its one-core time, which
     would otherwise stay serial beside the engine's parallel groups."""
-    N, n = F.size, model.compiled.n_states
-    x0, H0, D = np.empty((N, n)), np.empty((N, n, n)), np.empty((N, n))
-    d0, steps, wmin, wmax, decay = np.empty(N), *(np.empty(N, np.int64) for _ in range(3)), np.empty(N)
+    N = F.size
     observers = engine_for(model).observers
+    planned = []  # (cases, plan, equilibrium deflection)
     for p in np.unique(P):
         idx = np.flatnonzero(P == p)
         eq, system = operating_point(model, float(p))
@@ -97,10 +96,19 @@ def harmonic_batch(model: MountModel, F, A, P, *, rtol: float, workers: int = 1)
 
             with ThreadPoolExecutor(max_workers=len(parts)) as pool:
                 plans = list(pool.map(plan, parts))
-        for part, pl in plans:
+        planned += [(part, pl, eq.deflection) for part, pl in plans]
+    if len(planned) == 1:  # one preload planned at once: its plan's arrays are the batch's
+        _, pl, deflection = planned[0]
+        x0, H0, D, d0 = pl.x0, pl.newton, pl.scales, np.full(N, deflection, float)
+        steps, wmin, wmax, decay = pl.steps.steps_per_period, pl.steps.min_windows, pl.steps.max_windows, pl.steps.decay
+    else:
+        n = model.compiled.n_states
+        x0, H0, D = np.empty((N, n)), np.empty((N, n, n)), np.empty((N, n))
+        d0, steps, wmin, wmax, decay = np.empty(N), *(np.empty(N, np.int64) for _ in range(3)), np.empty(N)
+        for part, pl, deflection in planned:
             x0[part], H0[part], D[part] = pl.x0, pl.newton, pl.scales
             d0[part], steps[part], wmin[part], wmax[part], decay[part] = (
-                eq.deflection, pl.steps.steps_per_period, pl.steps.min_windows, pl.steps.max_windows, pl.steps.decay)
+                deflection, pl.steps.steps_per_period, pl.steps.min_windows, pl.steps.max_windows, pl.steps.decay)
     checks.check_stroke(model, float(d0.min()), float((d0 + 2 * A).max()), f"mount '{model.name}'")
     checks.check_work(F, steps, wmax)
     return CaseBatch(x0, d0, A, 2 * np.pi * F, P, steps, wmin, wmax, H0, D, np.full(N, rtol), decay)

@@ -148,8 +148,8 @@ def _plan_steps(f, drive, rtol, min_steps_per_period, min_windows, *, orbit: boo
         f_t, n_t = (f, n) if todo is None else (f[todo], n[todo])
         dt = 1.0 / (f_t * n_t)
         if orbit:
-            # with each case's n its n0, should n be final (the orbit at n0 that plan_cases needs),
-            # in the same call: at n = 3 states numpy's per-call cost is most of the time
+            # each case also at the n0 its n gives, should n be final (the orbit at n0 that
+            # plan_cases needs), in the same call: at 3 states numpy's per-call cost is the time
             m = f_t.size
             pair = drive.take(np.tile(np.arange(m) if todo is None else todo, 2))
             n0 = np.maximum(stable if todo is None else stable[todo], (n_t + 1) // 2)

@@ -131,12 +131,14 @@ def test_stable_steps_are_mains_search():
         np.testing.assert_array_equal(plan._stable_steps(f, part), plan_frozen._stable_steps(f, part))
 
 
-def test_harmonic_batch_is_the_same_on_any_number_of_threads(wang):
-    """Two preloads, chunks of a preload's cases planned on 1 and 3 threads."""
+@pytest.mark.parametrize("two_preloads", [False, True])
+def test_harmonic_batch_is_the_same_on_any_number_of_threads(wang, two_preloads):
+    """One or two preloads, a preload's cases planned at once (one thread) or in chunks on three."""
     F, A = _wide_cases()
-    P = np.where(np.arange(F.size) % 3 == 0, 1200.0, 800.0)
+    P = np.where((np.arange(F.size) % 3 == 0) & two_preloads, 1200.0, 800.0)
     one = harmonic_batch(wang, F, A, P, rtol=1e-5, workers=1)
     three = harmonic_batch(wang, F, A, P, rtol=1e-5, workers=3)
     for k in ("x0", "d0", "amp", "omega", "preload", "steps_per_period", "min_windows", "max_windows",
               "newton", "scales", "rtol", "decay"):
-        assert np.array_equal(getattr(one, k), getattr(three, k)), k
+        a, b = getattr(one, k), getattr(three, k)
+        assert a.dtype == b.dtype and a.flags.c_contiguous and np.array_equal(a, b), k
