@@ -25,7 +25,8 @@ import numpy as np
 
 from ..errors import ParameterError
 
-__all__ = ["DrivenLinearSystem", "HarmonicDrive", "matrix_powers", "rk4_amplification", "settle_time_constant", "CONSERVED_POLE_RATIO"]
+__all__ = ["DrivenLinearSystem", "HarmonicDrive", "matrix_powers", "rk4_amplification", "settle_time_constant",
+           "CONSERVED_POLE_RATIO"]
 
 #: a pole this much smaller than the largest is a conserved mode (carries the mean, not the motion)
 CONSERVED_POLE_RATIO = 1e-9

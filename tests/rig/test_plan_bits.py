@@ -111,7 +111,8 @@ def test_matrix_powers_are_mains_repeated_squaring(n):
     steps = np.concatenate([[0, 1, 2, 3, 4, 1023, 1024, 4437], rng.integers(0, 5000, 32)])
     np.testing.assert_array_equal(linear.matrix_powers(R, steps), plan_frozen._matrix_powers(R, steps))
     np.testing.assert_array_equal(linear.matrix_powers(R[:3], 0), np.broadcast_to(np.eye(n), (3, n, n)))
-    np.testing.assert_array_equal(linear.matrix_powers(R[5:6], steps[5:6]), plan_frozen._matrix_powers(R[5:6], steps[5:6]))
+    one = R[5:6], steps[5:6]
+    np.testing.assert_array_equal(linear.matrix_powers(*one), plan_frozen._matrix_powers(*one))
 
 
 def test_stable_steps_are_mains_search():
