@@ -189,7 +189,9 @@ class HarmonicDrive:
         """Exact harmonic response: state amplitudes (W, n) and output (W,)."""
         sy = self.system
         A_c, eye_c = sy._complex
-        Z = np.linalg.solve(self.s[:, None, None] * eye_c - A_c, self.b[..., None])[..., 0]
+        S = self.s[:, None, None] * eye_c
+        S -= A_c
+        Z = np.linalg.solve(S, self.b[..., None])[..., 0]
         return Z, self.output(Z)
 
     def rk4(self, dt: np.ndarray, steps_per_period=None, *, output: bool = True):
@@ -207,7 +209,9 @@ class HarmonicDrive:
         A_c, eye_c = sy._complex
         R, G = _rk4_maps(sy.A, A_c, sy._eye, self.b, w, dt)
         # R is real: exp(j w h) I - R casts it to complex entry by entry, as R.astype(complex) would
-        Z = np.linalg.solve(np.exp(1j * w * dt)[:, None, None] * eye_c - R, G[..., None])[..., 0]
+        S = np.exp(1j * w * dt)[:, None, None] * eye_c
+        S -= R
+        Z = np.linalg.solve(S, G[..., None])[..., 0]
         return Z, R
 
 
@@ -264,7 +268,19 @@ def rk4_amplification(z) -> np.ndarray:
 def _rk4_maps(A, A_c, eye, b, w, h):
     """One RK4 step of z' = A z + b e^{j w t}: z_{k+1} = R z_k + G e^{j w t_k}, per case (R real)."""
     hA = h[:, None, None] * A
-    R = eye + hA @ (eye + hA / 2 @ (eye + hA / 3 @ (eye + hA / 4)))
+    # R = I + hA (I + hA/2 (I + hA/3 (I + hA/4))), evaluated in that order in three buffers: at 19
+    # states the (N, n, n) temporaries are half a megabyte each and fresh pages cost more than
+    # the arithmetic (X + I in place is I + X: addition commutes exactly)
+    X = hA / 4
+    X += eye
+    S = hA / 3
+    Y = S @ X
+    Y += eye
+    np.divide(hA, 2, out=S)
+    np.matmul(S, Y, out=X)
+    X += eye
+    R = np.matmul(hA, X, out=Y)
+    R += eye
     half = np.exp(0.5j * w * h)[:, None]
     # the stages with z_k = 0: k1 = b, k2 = A h/2 k1 + b e^{jwh/2}, k3 = A h/2 k2 + b e^{jwh/2},
     # k4 = A h k3 + b e^{jwh}

@@ -274,11 +274,17 @@ def _newton_start(P, Z, M):
     """(H0, D): the engine's step is z <- z_b - D H0 D^-1 (z_e - z_b), H0 = -D^-1 (I - M + P)^-1 D
     with M the linear RK4 period map and P the conserved projector; D is each state's harmonic
     amplitude per unit drive in the linear model."""
-    n = P.shape[0]
-    S = np.linalg.inv(np.eye(n) - M + P)
+    # in place where the old value is not needed again: at 19 states fresh pages cost more than the
+    # arithmetic (H0 *= D is S * D: multiplication commutes exactly)
+    T = np.eye(P.shape[0]) - M
+    T += P
     D = np.abs(Z)
     D = np.where(D > 0, D, 1.0)
-    return -(S * D[:, None, :]) / D[:, :, None], D
+    H0 = np.linalg.inv(T)
+    H0 *= D[:, None, :]
+    np.negative(H0, out=H0)
+    H0 /= D[:, :, None]
+    return H0, D
 
 
 def periodic_start(system: DrivenLinearSystem, x_eq: np.ndarray, amp_m, freq_hz, dt) -> np.ndarray:
