@@ -37,6 +37,8 @@ _ENGINES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 _POINTS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 _POINTS_PER_MODEL = 64
 _ENGINES_LOCK = threading.Lock()
+#: fewest distinct frequencies a planning thread gets (see harmonic_batch)
+_FREQUENCIES_PER_THREAD = 512
 
 
 def engine_for(model: MountModel) -> Engine:
@@ -72,11 +74,14 @@ def harmonic_batch(model: MountModel, F, A, P, *, rtol: float, workers: int = 1)
     """The engine's cases for frequencies F, amplitudes A and preloads P (flat SI arrays): one
     linearisation per preload, then each case's own plan, start and quasi-Newton start.
 
-    With ``workers`` > 1 the cases of a preload are planned in that many chunks on as many
-    threads (the planning is batched numpy, which releases the GIL; a case's plan does not depend
-    on the cases planned beside it, so the batch is the same bit for bit): on two cores the
-    planning of the 1000-case sweep of wang2005 is about an eighth of its one-core time, which
-    would otherwise stay serial beside the engine's parallel groups."""
+    With ``workers`` > 1 and at least :data:`_FREQUENCIES_PER_THREAD` distinct frequencies per
+    chunk, the cases of a preload are planned in that many chunks on as many threads (the
+    planning is batched numpy, which releases the GIL; a case's plan does not depend on the cases
+    planned beside it, so the batch is the same bit for bit). Below that the threads cost more
+    than they save: a frequency is planned once for all its amplitudes, in large batches, and most
+    of the planning is numpy's per-call cost, under the GIL (measured 22 Dec 2026 on two cores
+    with another process on one, wang2005 at 64 to 4096 frequencies: two threads at best 4 %
+    faster than one, 66 % slower at 64; the lumped mount 14 to 110 % slower)."""
     N = F.size
     observers = engine_for(model).observers
     planned = []  # (cases, plan, equilibrium deflection)
@@ -88,7 +93,8 @@ def harmonic_batch(model: MountModel, F, A, P, *, rtol: float, workers: int = 1)
         def plan(part, system=system, x_eq=x_eq):
             return part, plan_cases(system, x_eq, F[part], A[part], rtol=rtol, observers=observers)
 
-        parts = [c for c in np.array_split(idx, max(1, min(workers, idx.size // 32))) if c.size]
+        chunks = min(workers, np.unique(F[idx]).size // _FREQUENCIES_PER_THREAD) if workers > 1 else 1
+        parts = [c for c in np.array_split(idx, max(1, chunks)) if c.size]
         if len(parts) == 1:
             plans = [plan(parts[0])]
         else:

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from hdm_mj.mount import load_model
-from hdm_mj.rig import linear, plan
+from hdm_mj.rig import harmonic, linear, plan
 from hdm_mj.rig.harmonic import engine_for, harmonic_batch, operating_point
 from hdm_mj.rig.plan import plan_cases, plan_steps
 
@@ -133,12 +133,17 @@ def test_stable_steps_are_mains_search():
 
 
 @pytest.mark.parametrize("two_preloads", [False, True])
-def test_harmonic_batch_is_the_same_on_any_number_of_threads(wang, two_preloads):
-    """One or two preloads, a preload's cases planned at once (one thread) or in chunks on three."""
+def test_harmonic_batch_is_the_same_on_any_number_of_threads(wang, two_preloads, monkeypatch):
+    """One or two preloads, a preload's cases planned at once (one thread) or in chunks on three
+    (the least number of frequencies per thread lowered so that 67 make chunks)."""
     F, A = _wide_cases()
     P = np.where((np.arange(F.size) % 3 == 0) & two_preloads, 1200.0, 800.0)
     one = harmonic_batch(wang, F, A, P, rtol=1e-5, workers=1)
+    calls = []
+    monkeypatch.setattr(harmonic, "_FREQUENCIES_PER_THREAD", 8)
+    monkeypatch.setattr(harmonic, "plan_cases", lambda *a, **k: calls.append(a[2].size) or plan_cases(*a, **k))
     three = harmonic_batch(wang, F, A, P, rtol=1e-5, workers=3)
+    assert len(calls) == (6 if two_preloads else 3) and sum(calls) == F.size
     for k in ("x0", "d0", "amp", "omega", "preload", "steps_per_period", "min_windows", "max_windows",
               "newton", "scales", "rtol", "decay"):
         a, b = getattr(one, k), getattr(three, k)
