@@ -1,7 +1,8 @@
 """The rig's per-case planning (``plan_cases``: step plan, periodic start, quasi-Newton start)
 against main's, frozen in tests/rig/plan_frozen.py, on the 80 cases of bench/sweep.py (40
 frequencies geomspace(1, 100) x 0.1 and 1 mm, 800 N, rtol 1e-5) of its lumped mount (3 states)
-and of wang2005 (19 states).
+and of wang2005 (19 states), and on 1000 cases of wang2005 (100 frequencies x 10 amplitudes
+0.1-2 mm, a sweep whose amplitudes share each frequency's plan).
 
 Baseline and candidate alternate call by call (so a change of machine load hits both alike),
 ``--reps`` times each; printed: each one's median time and the median of the per-pair ratios
@@ -39,11 +40,10 @@ def _fields(plan):
             plan.x0, plan.newton, plan.scales)
 
 
-def bench(model, reps):
+def bench(model, F, A, reps):
+    """(main's median time, the new one's, the median of the per-pair ratios)."""
     eq, system = operating_point(model, PRELOAD)
     x_eq, observers = model.initial_state(eq), engine_for(model).observers
-    F = np.repeat(np.geomspace(1.0, 100.0, 40), 2)
-    A = np.tile([1e-4, 1e-3], 40)
     new = lambda: plan_cases(system, x_eq, F, A, rtol=RTOL, observers=observers)  # noqa: E731
     old = lambda: plan_frozen.plan_cases(system, x_eq, F, A, rtol=RTOL, observers=observers)  # noqa: E731
     # main rounds y = c z by batch position at 19 states (see HarmonicDrive): compare with main's
@@ -54,7 +54,7 @@ def bench(model, reps):
         want = np.concatenate([a[name] for a in alone])
         if not np.array_equal(got, want):
             raise SystemExit(f"{model.name}: field {name} differs from main's plan")
-    for _ in range(20):
+    for _ in range(3):
         old(), new()
     t_old, t_new = np.empty(reps), np.empty(reps)
     for i in range(reps):
@@ -69,11 +69,15 @@ def bench(model, reps):
 
 def main(argv):
     reps = int(argv[argv.index("--reps") + 1]) if "--reps" in argv else 400
-    print(f"uptime: {os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f} {os.getloadavg()[2]:.2f} (1, 5, 15 min load)")
-    for model in (MountModel(parse_mount(LUMPED, where="bench")), load_model("wang2005")):
-        o, n, r = bench(model, reps)
-        print(f"{model.name:24s} n = {model.compiled.n_states:2d}: plan_cases main {o * 1e3:.3f} ms, "
-              f"now {n * 1e3:.3f} ms, median ratio main/now {r:.2f} ({reps} interleaved pairs)")
+    print("load: %.2f %.2f %.2f (1, 5, 15 min)" % os.getloadavg())
+    sweep_f, sweep_a = np.repeat(np.geomspace(1.0, 100.0, 40), 2), np.tile([1e-4, 1e-3], 40)
+    wide_f, wide_a = np.repeat(np.geomspace(1.0, 100.0, 100), 10), np.tile(np.geomspace(1e-4, 2e-3, 10), 100)
+    wang = load_model("wang2005")
+    for model, F, A, r in ((MountModel(parse_mount(LUMPED, where="bench")), sweep_f, sweep_a, reps),
+                           (wang, sweep_f, sweep_a, reps), (wang, wide_f, wide_a, max(5, reps // 40))):
+        o, n, ratio = bench(model, F, A, r)
+        print(f"{model.name:24s} n = {model.compiled.n_states:2d}, {F.size:4d} cases: plan_cases main {o * 1e3:7.3f} ms, "
+              f"now {n * 1e3:7.3f} ms, median ratio main/now {ratio:5.2f} ({r} interleaved pairs)")
 
 
 if __name__ == "__main__":
