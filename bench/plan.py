@@ -7,7 +7,10 @@ and of wang2005 (19 states), and on 1000 cases of wang2005 (100 frequencies x 10
 Baseline and candidate alternate call by call (so a change of machine load hits both alike),
 ``--reps`` times each; printed: each one's median time and the median of the per-pair ratios
 old / new. The two plans are checked equal field by field first (the test suite proves it over a
-wider sweep, tests/rig/test_plan_bits.py).
+wider sweep, tests/rig/test_plan_bits.py). At wang2005's sizes the baseline's large temporaries
+leave glibc's heap trimmed for the candidate, whose fresh pages then cost more than alone (the
+1000 cases: 33 ms interleaved, 10 ms in harmonic_batch alone, measured 22 Dec 2026): the ratio
+is the conservative one.
 
     python bench/plan.py [--reps 400]
 """
