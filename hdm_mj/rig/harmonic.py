@@ -38,7 +38,7 @@ _POINTS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 _POINTS_PER_MODEL = 64
 _ENGINES_LOCK = threading.Lock()
 #: fewest distinct frequencies a planning thread gets (see harmonic_batch)
-_FREQUENCIES_PER_THREAD = 512
+_FREQUENCIES_PER_THREAD = 2048
 
 
 def engine_for(model: MountModel) -> Engine:
@@ -80,8 +80,9 @@ def harmonic_batch(model: MountModel, F, A, P, *, rtol: float, workers: int = 1)
     planned beside it, so the batch is the same bit for bit). Below that the threads cost more
     than they save: a frequency is planned once for all its amplitudes, in large batches, and most
     of the planning is numpy's per-call cost, under the GIL (measured 22 Dec 2026 on two cores
-    with another process on one, wang2005 at 64 to 4096 frequencies: two threads at best 4 %
-    faster than one, 66 % slower at 64; the lumped mount 14 to 110 % slower)."""
+    with another process on one, wang2005 at 64 to 4096 frequencies: two threads 4 % faster than
+    one at 4096, up to 66 % slower below, 1.6x slower in one run at 1000; the lumped mount 14 to
+    110 % slower)."""
     N = F.size
     observers = engine_for(model).observers
     planned = []  # (cases, plan, equilibrium deflection)
