@@ -37,6 +37,8 @@ _ENGINES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 _POINTS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 _POINTS_PER_MODEL = 64
 _ENGINES_LOCK = threading.Lock()
+#: fewest distinct frequencies a planning thread gets (see harmonic_batch)
+_FREQUENCIES_PER_THREAD = 2048
 
 
 def engine_for(model: MountModel) -> Engine:
@@ -72,15 +74,18 @@ def harmonic_batch(model: MountModel, F, A, P, *, rtol: float, workers: int = 1)
     """The engine's cases for frequencies F, amplitudes A and preloads P (flat SI arrays): one
     linearisation per preload, then each case's own plan, start and quasi-Newton start.
 
-    With ``workers`` > 1 the cases of a preload are planned in that many chunks on as many
-    threads (the planning is batched numpy, which releases the GIL; a case's plan does not depend
-    on the cases planned beside it, so the batch is the same bit for bit): on two cores the
-    planning of the 1000-case sweep of wang2005 is about an eighth of its one-core time, which
-    would otherwise stay serial beside the engine's parallel groups."""
-    N, n = F.size, model.compiled.n_states
-    x0, H0, D = np.empty((N, n)), np.empty((N, n, n)), np.empty((N, n))
-    d0, steps, wmin, wmax, decay = np.empty(N), *(np.empty(N, np.int64) for _ in range(3)), np.empty(N)
+    With ``workers`` > 1 and at least :data:`_FREQUENCIES_PER_THREAD` distinct frequencies per
+    chunk, the cases of a preload are planned in that many chunks on as many threads (the
+    planning is batched numpy, which releases the GIL; a case's plan does not depend on the cases
+    planned beside it, so the batch is the same bit for bit). Below that the threads cost more
+    than they save: a frequency is planned once for all its amplitudes, in large batches, and most
+    of the planning is numpy's per-call cost, under the GIL (measured 22 Dec 2026 on two cores
+    with another process on one, wang2005 at 64 to 4096 frequencies: two threads 4 % faster than
+    one at 4096, up to 66 % slower below, 1.6x slower in one run at 1000; the lumped mount 14 to
+    110 % slower)."""
+    N = F.size
     observers = engine_for(model).observers
+    planned = []  # (cases, plan, equilibrium deflection)
     for p in np.unique(P):
         idx = np.flatnonzero(P == p)
         eq, system = operating_point(model, float(p))
@@ -89,7 +94,8 @@ def harmonic_batch(model: MountModel, F, A, P, *, rtol: float, workers: int = 1)
         def plan(part, system=system, x_eq=x_eq):
             return part, plan_cases(system, x_eq, F[part], A[part], rtol=rtol, observers=observers)
 
-        parts = [c for c in np.array_split(idx, max(1, min(workers, idx.size // 32))) if c.size]
+        chunks = min(workers, np.unique(F[idx]).size // _FREQUENCIES_PER_THREAD) if workers > 1 else 1
+        parts = [c for c in np.array_split(idx, max(1, chunks)) if c.size]
         if len(parts) == 1:
             plans = [plan(parts[0])]
         else:
@@ -97,10 +103,19 @@ def harmonic_batch(model: MountModel, F, A, P, *, rtol: float, workers: int = 1)
 
             with ThreadPoolExecutor(max_workers=len(parts)) as pool:
                 plans = list(pool.map(plan, parts))
-        for part, pl in plans:
+        planned += [(part, pl, eq.deflection) for part, pl in plans]
+    if len(planned) == 1:  # one preload planned at once: its plan's arrays are the batch's
+        _, pl, deflection = planned[0]
+        x0, H0, D, d0 = pl.x0, pl.newton, pl.scales, np.full(N, deflection, float)
+        steps, wmin, wmax, decay = pl.steps.steps_per_period, pl.steps.min_windows, pl.steps.max_windows, pl.steps.decay
+    else:
+        n = model.compiled.n_states
+        x0, H0, D = np.empty((N, n)), np.empty((N, n, n)), np.empty((N, n))
+        d0, steps, wmin, wmax, decay = np.empty(N), *(np.empty(N, np.int64) for _ in range(3)), np.empty(N)
+        for part, pl, deflection in planned:
             x0[part], H0[part], D[part] = pl.x0, pl.newton, pl.scales
             d0[part], steps[part], wmin[part], wmax[part], decay[part] = (
-                eq.deflection, pl.steps.steps_per_period, pl.steps.min_windows, pl.steps.max_windows, pl.steps.decay)
+                deflection, pl.steps.steps_per_period, pl.steps.min_windows, pl.steps.max_windows, pl.steps.decay)
     checks.check_stroke(model, float(d0.min()), float((d0 + 2 * A).max()), f"mount '{model.name}'")
     checks.check_work(F, steps, wmax)
     return CaseBatch(x0, d0, A, 2 * np.pi * F, P, steps, wmin, wmax, H0, D, np.full(N, rtol), decay)
