@@ -1,9 +1,9 @@
-"""The HDM plugin's form of the mount kernel: the rig's numbers bit for bit, cached, and safe to fall back.
+"""The HDM plugin's kernel: the network's own NRT-free form, the NRT form's bits, cached, and safe to fall back.
 
-The reference is the rig's compiled kernel (``CompiledNetwork.njit().kernel``): another
-compilation of the same generated source, with the laws as separate functions and NRT on, which
-the rig tests check against closed forms and measured data. The plugin's form must give the same
-bits wherever the rig's gives a number.
+The reference is the NRT form of the network's kernels (laws compiled apart, NRT on:
+``tests/network/test_kernel_form.py`` builds it), which the rig and the plugin ran before and
+which their tests checked against closed forms and measured data. The plugin's kernel must give
+the same bits wherever that form gives a number.
 """
 
 import logging
@@ -18,34 +18,19 @@ from hdm_mj.mj.kernel import KERNEL_OPTIONS, plugin_kernel
 from hdm_mj.mount import load_model
 from hdm_mj.network import Capacitor, EffortSource, Inertia, Network, OneJunction, Resistor
 from tests.mj.conftest import DATA, ROOT
+from tests.network.test_kernel_form import nrt_form, probe_states
 
 LUMPED = os.path.join(DATA, "lumped_notes.toml")
 
 
-def probe_states(model, rng, n=300):
-    """States around the mount's rest at 800 N, and flows from rest to the turbulent range (the
-    track law's Colebrook branch), deflections across and beyond the tables."""
-    c = model.compiled
-    try:
-        rest = model.equilibrium(800.0)
-        x0, deflection = model.initial_state(rest), rest.deflection
-    except Exception:  # a lumped mount: no preload column, rest at zero
-        x0, deflection = np.zeros(c.n_states), 0.0
-    for k in range(n):
-        x = x0 * (1.0 + 0.5 * rng.standard_normal(x0.size)) + 1e-7 * rng.standard_normal(x0.size)
-        x[np.abs(x0) == 0] *= 10.0 ** rng.uniform(-3, 3)
-        u = model.inputs(v=rng.standard_normal() * 10.0 ** rng.uniform(-4, 0.5),
-                         x=deflection + 0.004 * rng.standard_normal(), preload=800.0)
-        yield x, np.ascontiguousarray(u, dtype=float)
-
-
 @pytest.mark.parametrize("spec", ["wang2005", "wang2005_free_decoupler", LUMPED])
-def test_the_plugin_kernel_gives_the_rig_kernels_bits(spec):
+def test_the_plugin_kernel_is_the_networks_and_gives_the_nrt_forms_bits(spec):
     model = load_model(spec)
     c = model.compiled
     served = plugin_kernel(c)
     assert served.fallback is None and served.options == KERNEL_OPTIONS
-    rig = c.njit().kernel
+    assert served.kernel is c.njit().kernel  # one home: the network's cache entry
+    rig = nrt_form(c).kernel
     p = c.parameters
     rng = np.random.default_rng(11)
     for x, u in probe_states(model, rng):
@@ -100,7 +85,7 @@ def reciprocal_damper(v):
 
 def test_a_division_by_zero_gives_inf_not_an_exception():
     """A MuJoCo callback cannot raise: the non-finite value must reach the state (where the
-    divergence checks see it); the rig's kernel, called from Python, raises instead."""
+    divergence checks see it); the Python path (the plugin's reference path) raises instead."""
     c = _small(spring, reciprocal_damper)
     served = plugin_kernel(c)
     x, u = np.zeros(2), np.zeros(len(c.inputs))
@@ -108,15 +93,15 @@ def test_a_division_by_zero_gives_inf_not_an_exception():
     served.kernel(0.0, x, u, dx, y, c.parameters)
     assert not np.all(np.isfinite(dx)) and not np.all(np.isfinite(y))
     with pytest.raises(ZeroDivisionError):
-        c.njit().kernel(0.0, x, u, dx, y, c.parameters)
+        c.kernel(0.0, x.tolist(), u.tolist(), [0.0] * 2, [0.0] * 2, c.parameter_values)
 
 
-def test_a_law_that_allocates_falls_back_to_the_rig_kernel_with_a_warning(caplog):
+def test_a_law_that_allocates_falls_back_to_the_nrt_form_with_a_warning(caplog):
     c = _small(spring_that_allocates)
     with caplog.at_level(logging.WARNING, logger="hdm_mj.mj"):
         served = plugin_kernel(c)
     assert served.kernel is c.njit().kernel and served.options == {} and "zeros" in served.fallback
-    assert "runs the rig's form of the kernel" in caplog.text and "small" in caplog.text
+    assert "runs the NRT form of the kernel" in caplog.text and "small" in caplog.text
     x, u, dx, y = np.full(2, 0.01), np.zeros(len(c.inputs)), np.zeros(2), np.zeros(2)  # k.q = 0.01 whichever state it is
     served.kernel(0.0, x, u, dx, y, c.parameters)
     assert y[0] == pytest.approx(800.0 * 0.01)
@@ -124,17 +109,19 @@ def test_a_law_that_allocates_falls_back_to_the_rig_kernel_with_a_warning(caplog
 
 def test_a_later_process_loads_the_plugin_kernel_from_the_cache(tmp_path):
     """numba's own counters in a fresh process: the machine code comes from the cache entry the
-    first process wrote (no compilation), and the entry is not the rig kernel's."""
+    first process wrote (no compilation), and that entry is the network's (the rig's) one."""
     script = ("from hdm_mj.mount import load_model; from hdm_mj.mj.kernel import plugin_kernel\n"
-              "k = plugin_kernel(load_model('wang2005').compiled).kernel\n"
-              "print(sum(k.stats.cache_hits.values()), sum(k.stats.cache_misses.values()), k.__module__)\n")
+              "from hdm_mj.network.jit import entry_name\n"
+              "c = load_model('wang2005').compiled; k = plugin_kernel(c).kernel\n"
+              "print(sum(k.stats.cache_hits.values()), sum(k.stats.cache_misses.values()), k.__module__, "
+              "entry_name(c))\n")
     env = {**os.environ, "HDM_MJ_CACHE_DIR": str(tmp_path)}
     runs = [subprocess.run([sys.executable, "-c", script], cwd=ROOT, env=env, capture_output=True, text=True,
                            check=True).stdout.split() for _ in range(2)]
     assert runs[0][:2] == ["0", "1"]  # compiled and stored
     assert runs[1][:2] == ["1", "0"]  # loaded
-    assert runs[0][2] == runs[1][2] and runs[0][2].startswith("hdm_mj_kernels_")
-    assert len(list((tmp_path / "kernels").glob("hdm_mj_kernels_*.py"))) == 2  # the rig's entry and the plugin's
+    assert runs[0][2] == runs[1][2] == runs[0][3] and runs[0][2].startswith("hdm_mj_kernels_")
+    assert len(list((tmp_path / "kernels").glob("hdm_mj_kernels_*.py"))) == 1  # the network's entry serves both
 
 
 def test_views_on_raw_addresses_read_and_write_the_memory_without_nrt():
@@ -171,16 +158,16 @@ def test_views_on_raw_addresses_read_and_write_the_memory_without_nrt():
 
 
 def test_a_scene_on_the_fallback_kernel_runs_the_same_bits(tmp_path, monkeypatch, caplog):
-    """End to end through the stage compiled with NRT around the rig's kernel: a copy of the
-    default mount, whose plugin-form kernel is made to fail compiling, steps the quarter scene
-    exactly as the bundled mount on the plugin's form does."""
+    """End to end through the stage compiled with NRT around the NRT form of the kernel: a copy of
+    the default mount, whose NRT-free kernels are made to be refused, steps the quarter scene
+    exactly as the bundled mount on the NRT-free form does."""
     import shutil
 
     import mujoco
-    import numba
 
     from hdm_mj.mj import kernel as K
     from hdm_mj.mj import load_scene
+    from hdm_mj.network import jit
     from tests.mj.conftest import SCENES
 
     mount = tmp_path / "copy_of_wang2005.toml"
@@ -189,14 +176,13 @@ def test_a_scene_on_the_fallback_kernel_runs_the_same_bits(tmp_path, monkeypatch
     text = text.replace("../mjcf/", os.path.join(ROOT, "mjcf") + "/").replace('value="wang2005"', f'value="{mount}"')
     (tmp_path / "quarter.xml").write_text(text)
 
-    def refused(t, x, u, dx, y, p):
-        return np.zeros(2)[0]  # needs NRT: cannot compile under KERNEL_OPTIONS
-
     monkeypatch.setattr(K, "_BUILT", {})
-    monkeypatch.setattr(K, "_cached", lambda compiled: numba.njit(**K.KERNEL_OPTIONS)(refused))
+    monkeypatch.setattr(jit, "_refusal", lambda kernel_many: "refused by the test (np.zeros needs NRT)")
     with caplog.at_level(logging.WARNING, logger="hdm_mj.mj"):
         fallback = load_scene(tmp_path / "quarter.xml", excitation="road")
-    assert "runs the rig's form of the kernel" in caplog.text
+    assert "runs the NRT form of the kernel" in caplog.text and "refused by the test" in caplog.text
+    (served,) = K._BUILT.values()
+    assert served.options == {} and served.kernel.targetoptions.get("_nrt", True) is True
     monkeypatch.undo()
     plugin = load_scene(os.path.join(SCENES, "quarter_powertrain.xml"), excitation="road")
     for _ in range(400):

@@ -201,7 +201,8 @@ def test_a_cache_that_cannot_store_the_machine_code_warns_and_runs(tmp_path, mon
     monkeypatch.setenv(CACHE_ENV, str(tmp_path))
     monkeypatch.setattr(numba.core.caching.IndexDataCacheFile, "_save_data", disk_full)
     cn = probe_network(7.0, literal=True)
-    kern = cn.njit()
+    with pytest.warns(RuntimeWarning, match="kernel_many could not be stored.*No space left on device"):
+        kern = cn.njit()  # compiles kernel_many (whether the laws allow the NRT-free form), as the rig would
     assert kern.module is not None
     x, u, dx = np.array([0.3, 1.5e-3]), np.array([2.0]), np.zeros(2)
     with pytest.warns(RuntimeWarning, match="could not be stored.*No space left on device"):
