@@ -69,6 +69,9 @@ LAW_OPTIONS = {"inline": "always", **KERNEL_OPTIONS}
 #: numba options a dispatcher law may carry and still be inlined (the others would be lost)
 _INLINABLE_OPTIONS = frozenset({"nopython", "boundscheck", "cache", "nogil", "inline", "_nrt", "error_model"})
 
+#: by the NRT-free entry's name: None when its kernels compile, else why not (see build_kernels)
+_REFUSED: dict[str, str | None] = {}
+_REFUSED_LOCK = threading.Lock()
 #: kernels compiled in memory, by (source text, law functions): one compilation per structure
 _IN_MEMORY: dict[tuple, Kernels] = {}
 _IN_MEMORY_LOCK = threading.Lock()
@@ -116,10 +119,14 @@ def build_kernels(cn) -> Kernels:
     if why is None:
         try:
             module = cache.cached_module(entry_text(cn), functions=_law_functions(cn))
-            needs_nrt = _refusal(module.kernel_many)
+            with _REFUSED_LOCK:  # a refused compilation takes as long as a compilation: once per entry
+                if module.__name__ not in _REFUSED:
+                    _REFUSED[module.__name__] = _refusal(module.kernel_many)
+                    if _REFUSED[module.__name__] is not None:
+                        _warn_nrt(cn, _REFUSED[module.__name__])
+                needs_nrt = _REFUSED[module.__name__]
             if needs_nrt is None:
                 return Kernels(module.kernel, module.kernel_many, module=module.__name__)
-            _warn_nrt(cn, needs_nrt)
             module = cache.cached_module(entry_text(cn, nrt=True), functions=_law_functions(cn))
             return Kernels(module.kernel, module.kernel_many, module=module.__name__, needs_nrt=needs_nrt)
         except (OSError, RuntimeError) as exc:  # an unwritable cache, or numba finding no place to cache

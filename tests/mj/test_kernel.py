@@ -177,6 +177,7 @@ def test_a_scene_on_the_fallback_kernel_runs_the_same_bits(tmp_path, monkeypatch
     (tmp_path / "quarter.xml").write_text(text)
 
     monkeypatch.setattr(K, "_BUILT", {})
+    monkeypatch.setattr(jit, "_REFUSED", {})  # the bundled mount's entry was found NRT-free before
     monkeypatch.setattr(jit, "_refusal", lambda kernel_many: "refused by the test (np.zeros needs NRT)")
     with caplog.at_level(logging.WARNING, logger="hdm_mj.mj"):
         fallback = load_scene(tmp_path / "quarter.xml", excitation="road")

@@ -213,3 +213,18 @@ def test_a_dispatcher_law_with_options_of_its_own_is_called_not_inlined():
     assert ns["plain"] is not plain and ns["plain"].targetoptions["inline"] == "always"
     assert ns["plain"].targetoptions["_nrt"] is False and ns["plain"].py_func is _fast_spring
     assert jit.inlinable(plain) and not jit.inlinable(fast)
+
+
+def test_the_refusal_is_found_once_per_entry(caplog, monkeypatch):
+    """A refused compilation costs as much as a compilation: a second network of the same
+    structure (another instance, as a second load of one mount file) is not tried again."""
+    calls = []
+    real = jit._refusal
+    monkeypatch.setattr(jit, "_refusal", lambda kernel_many: calls.append(1) or real(kernel_many))
+    with caplog.at_level(logging.WARNING, logger="hdm_mj.network.jit"):
+        first = _small(spring_that_allocates, name="small_twice").njit()
+        second = _small(spring_that_allocates, name="small_twice").njit()
+    if first.module is None:
+        pytest.skip(f"the kernel cache is off here ({first.why_not_cached})")
+    assert len(calls) == 1 and caplog.text.count("cannot be compiled without it") == 1
+    assert second.needs_nrt == first.needs_nrt and second.module == first.module
