@@ -10,8 +10,10 @@
      zero derivative (``floor``: MuJoCo's plugin calls and its RK4 on the act states, no kernel),
    - the lumped 3-state HDM of ``examples/data/fit_truth_lumped.toml`` (the plugin with a trivial
      kernel),
-   and the mount kernel's own cost per evaluation in the rig's form and the plugin's
-   (``hdm_mj.mj.kernel``), so that the 19-state figure can be read as floor + 4 evaluations;
+   and the mount kernel's own cost per evaluation, as the plugin and the rig run it (the network's
+   NRT-free form, ``hdm_mj.network.jit``) and in the NRT form (laws compiled apart, reference
+   counting on) that a law needing it falls back to, so that the 19-state figure can be read as
+   floor + 4 evaluations;
 3. the load time of the 64-mount scene (target < 2 s; warm: its kernels already compiled).
 
 Step and kernel timings are CPU time of the measuring thread (``time.thread_time``): on a shared
@@ -189,12 +191,13 @@ def floor_model(path: Path) -> mujoco.MjModel:
 
 
 def kernel_cost(spec: str, repeats: int, n: int = 20000) -> dict[str, float]:
-    """ns per evaluation of the mount kernel at rest under 800 N, in the rig's form and the
-    plugin's, interleaved (median over repeats)."""
+    """ns per evaluation of the mount kernel at rest under 800 N, in the NRT form and the
+    plugin's (the network's NRT-free form), interleaved (median over repeats)."""
     import numba
 
     from hdm_mj.mj.kernel import plugin_kernel
     from hdm_mj.mount import load_model
+    from hdm_mj.network import cache, jit
 
     model = load_model(spec)
     c = model.compiled
@@ -205,7 +208,8 @@ def kernel_cost(spec: str, repeats: int, n: int = 20000) -> dict[str, float]:
         x[:], u[:] = model.initial_state(rest), model.inputs(v=0.0, x=rest.deflection, preload=800.0)
     dx, y = np.zeros(c.n_states), np.zeros(len(c.outputs))
     loops = {}
-    for form, kernel in (("rig", c.njit().kernel), ("plugin", plugin_kernel(c).kernel)):
+    nrt_form = cache.cached_module(jit.entry_text(c, nrt=True), functions=jit._law_functions(c)).kernel
+    for form, kernel in (("nrt", nrt_form), ("plugin", plugin_kernel(c).kernel)):
         @numba.njit
         def loop(n, x, u, dx, y, kernel=kernel):
             v0 = u[0]
@@ -281,8 +285,9 @@ def masses(repeats: int) -> None:
         print(f"    {what:<66s} {extra_per_mount(rows[key], N_MASSES):6.3f} us")
     cost = kernel_cost("wang2005", repeats)
     floor = extra_per_mount(rows["floor19"], N_MASSES)
-    print(f"  wang2005 kernel per evaluation: {cost['rig']:.0f} ns in the rig's form, {cost['plugin']:.0f} ns in the "
-          f"plugin's; floor + 4 evaluations = {floor + 4e-3 * cost['plugin']:.3f} us per mount-step")
+    print(f"  wang2005 kernel per evaluation: {cost['plugin']:.0f} ns as the plugin and the rig run it, "
+          f"{cost['nrt']:.0f} ns in the NRT form (laws apart); floor + 4 evaluations = "
+          f"{floor + 4e-3 * cost['plugin']:.3f} us per mount-step")
     base = statistics.median(times["native"]) / N_MASSES * 1e6
     print(f"  the ratio target 1.3 allows {0.3 * base:.3f} us per mount-step over the native {base:.3f} us per "
           f"mass-step; MuJoCo's floor for 19 act states alone takes {floor:.3f} us of it")
