@@ -16,9 +16,9 @@ import pytest
 
 from hdm_mj.mj.kernel import KERNEL_OPTIONS, plugin_kernel
 from hdm_mj.mount import load_model
-from hdm_mj.network import Capacitor, EffortSource, Inertia, Network, OneJunction, Resistor
 from tests.mj.conftest import DATA, ROOT
-from tests.network.test_kernel_form import nrt_form, probe_states
+from tests.network.test_kernel_form import nrt_form, probe_states, reciprocal_damper, spring, spring_that_allocates
+from tests.network.test_kernel_form import small_network as _small
 
 LUMPED = os.path.join(DATA, "lumped_notes.toml")
 
@@ -55,32 +55,6 @@ def test_one_plugin_kernel_per_model_and_the_stage_calls_the_compiled_signature(
     s = load_scene(os.path.join(SCENES, "quarter_powertrain.xml"))
     mujoco.mj_step(s.model, s.data)
     assert len(plugin_kernel(c).kernel.overloads) == 1
-
-
-def _small(law, resistance_law=None):
-    net = Network("small")
-    f = net.add(EffortSource("F", value=0.0))
-    j = net.add(OneJunction("v"))
-    m = net.add(Inertia("m", inertance=2.0))
-    k = net.add(Capacitor("k", law=law))
-    r = net.add(Resistor("r", resistance_law=resistance_law) if resistance_law else Resistor("r", resistance=3.0))
-    for a, b in [(f, j), (j, m), (j, k), (j, r)]:
-        net.bond(a, b)
-    return net.compile(outputs=["k.e", "r.e"])
-
-
-def spring_that_allocates(q):
-    work = np.zeros(2)
-    work[0] = 800.0 * q
-    return work[0]
-
-
-def spring(q):
-    return 800.0 * q
-
-
-def reciprocal_damper(v):
-    return 1.0 / v
 
 
 def test_a_division_by_zero_gives_inf_not_an_exception():

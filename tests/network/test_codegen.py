@@ -27,23 +27,30 @@ def _tree(children):
 expressions = st.recursive(leaves, _tree, max_leaves=12)
 
 
-def evaluate(e, env):
-    """The structure's meaning, evaluated directly: an implementation independent of the renderer."""
+def evaluate(e, env, *, reciprocals=False):
+    """The structure's meaning, evaluated directly: an implementation independent of the renderer.
+    With ``reciprocals`` a division by a nonzero constant multiplies by the constant's reciprocal, as
+    the generated code does (``render(..., reciprocal=)``)."""
+    def ev(x):
+        return evaluate(x, env, reciprocals=reciprocals)
+
     if isinstance(e, Var):
         return env[e.key]
     if isinstance(e, Num):
         return e.value
     if isinstance(e, Neg):
-        return -evaluate(e.operand, env)
+        return -ev(e.operand)
     if isinstance(e, Product):
-        return evaluate(e.left, env) * evaluate(e.right, env)
+        return ev(e.left) * ev(e.right)
     if isinstance(e, Quotient):
-        return evaluate(e.left, env) / evaluate(e.right, env)
+        if reciprocals and isinstance(e.right, Num) and e.right.value != 0:
+            return ev(e.left) * (1.0 / e.right.value)
+        return ev(e.left) / ev(e.right)
     if isinstance(e, Call):
-        return env["f"](*(evaluate(a, env) for a in e.args))
+        return env["f"](*(ev(a) for a in e.args))
     total = None
     for sign, t in e.terms:
-        v = evaluate(t, env)
+        v = ev(t)
         total = (v if sign > 0 else -v) if total is None else (total + v if sign > 0 else total - v)
     return total
 
@@ -94,28 +101,6 @@ def test_each_function_computes_only_what_it_returns():
     assert calls == [2.0]
 
 
-def evaluate_with_reciprocals(e, env):
-    """:func:`evaluate`, but a division by a constant multiplies by the constant's reciprocal, as
-    the generated code does (see ``render(..., reciprocal=)``)."""
-    if isinstance(e, Quotient) and isinstance(e.right, Num) and e.right.value != 0:
-        return evaluate_with_reciprocals(e.left, env) * (1.0 / e.right.value)
-    if isinstance(e, (Var, Num)):
-        return evaluate(e, env)
-    if isinstance(e, Neg):
-        return -evaluate_with_reciprocals(e.operand, env)
-    if isinstance(e, Product):
-        return evaluate_with_reciprocals(e.left, env) * evaluate_with_reciprocals(e.right, env)
-    if isinstance(e, Quotient):
-        return evaluate_with_reciprocals(e.left, env) / evaluate_with_reciprocals(e.right, env)
-    if isinstance(e, Call):
-        return env["f"](*(evaluate_with_reciprocals(a, env) for a in e.args))
-    total = None
-    for sign, t in e.terms:
-        v = evaluate_with_reciprocals(t, env)
-        total = (v if sign > 0 else -v) if total is None else (total + v if sign > 0 else total - v)
-    return total
-
-
 @settings(max_examples=400, deadline=None)
 @given(e=expressions, values=st.lists(numbers, min_size=4, max_size=4))
 def test_division_by_a_constant_renders_as_a_product_with_its_reciprocal(e, values):
@@ -123,7 +108,7 @@ def test_division_by_a_constant_renders_as_a_product_with_its_reciprocal(e, valu
     literal (repr round-trips), so the rendered text computes the reciprocal evaluator's bits."""
     env = dict(zip("abcd", values)) | {"f": lambda p, q: p - 2.0 * q}
     try:
-        want = evaluate_with_reciprocals(e, env)
+        want = evaluate(e, env, reciprocals=True)
     except (ZeroDivisionError, OverflowError):
         return
     text = render(e, str, str, reciprocal=lambda key: None)

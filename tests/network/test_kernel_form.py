@@ -103,7 +103,8 @@ def test_the_entry_is_compiled_in_the_nrt_free_form():
     assert kernels.kernel_many.targetoptions["error_model"] == "numpy"
 
 
-def _small(law, resistance_law=None, name="small"):
+def small_network(law, resistance_law=None, name="small"):
+    """A mass, a spring of ``law``, a damper (linear, or of ``resistance_law``) on one junction."""
     net = Network(name)
     f = net.add(EffortSource("F", value=0.0))
     j = net.add(OneJunction("v"))
@@ -140,7 +141,7 @@ def _many(kernel_many, c, x, t=0.0):
 def test_a_law_that_allocates_gets_the_nrt_form_with_one_warning(caplog):
     """The cached path: the NRT-free entry refuses to compile, the NRT form's entry serves (another
     module than the one entry_name names), with a warning that says why; the numbers are the law's."""
-    c = _small(spring_that_allocates)
+    c = small_network(spring_that_allocates)
     with caplog.at_level(logging.WARNING, logger="hdm_mj.network.jit"):
         kernels = c.njit()
     assert kernels.needs_nrt is not None and "zeros" in kernels.needs_nrt
@@ -160,7 +161,7 @@ def test_a_closure_law_that_allocates_gets_the_nrt_form_in_memory_too(caplog):
         work[0] = gain * q
         return work[0]
 
-    c = _small(closure_spring, name="small_closure")
+    c = small_network(closure_spring, name="small_closure")
     with caplog.at_level(logging.WARNING, logger="hdm_mj.network.jit"):
         kernels = c.njit()
     assert kernels.module is None and "zeros" in kernels.needs_nrt and "small_closure" in caplog.text
@@ -174,7 +175,7 @@ def test_a_closure_law_is_inlined_in_memory_with_the_nrt_forms_bits():
     def closure_spring(q):
         return gain * q * (1.0 + q * q)
 
-    c = _small(closure_spring, name="small_inlined")
+    c = small_network(closure_spring, name="small_inlined")
     kernels = c.njit()
     assert kernels.module is None and kernels.needs_nrt is None
     assert kernels.kernel_many.targetoptions["_nrt"] is False
@@ -187,7 +188,7 @@ def test_a_closure_law_is_inlined_in_memory_with_the_nrt_forms_bits():
 def test_a_division_by_zero_gives_inf_or_nan_where_the_python_path_raises():
     """numpy's error model: 1/0 is inf, and what follows from it (k.q' = v, r.e = 1/v at v = 0)
     is non-finite in the outputs, never a plausible number; Python's floats raise instead."""
-    c = _small(spring, reciprocal_damper)
+    c = small_network(spring, reciprocal_damper)
     kernels = c.njit()
     x = np.zeros(2)
     dx, y = np.zeros(2), np.zeros(2)
@@ -222,8 +223,8 @@ def test_the_refusal_is_found_once_per_entry(caplog, monkeypatch):
     real = jit._refusal
     monkeypatch.setattr(jit, "_refusal", lambda kernel_many: calls.append(1) or real(kernel_many))
     with caplog.at_level(logging.WARNING, logger="hdm_mj.network.jit"):
-        first = _small(spring_that_allocates, name="small_twice").njit()
-        second = _small(spring_that_allocates, name="small_twice").njit()
+        first = small_network(spring_that_allocates, name="small_twice").njit()
+        second = small_network(spring_that_allocates, name="small_twice").njit()
     if first.module is None:
         pytest.skip(f"the kernel cache is off here ({first.why_not_cached})")
     assert len(calls) == 1 and caplog.text.count("cannot be compiled without it") == 1
