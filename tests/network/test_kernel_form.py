@@ -140,8 +140,10 @@ def _many(kernel_many, c, x, t=0.0):
 
 def test_a_law_that_allocates_gets_the_nrt_form_with_one_warning(caplog):
     """The cached path: the NRT-free entry refuses to compile, the NRT form's entry serves (another
-    module than the one entry_name names), with a warning that says why; the numbers are the law's."""
-    c = small_network(spring_that_allocates)
+    module than the one entry_name names), with a warning that says why; the numbers are the law's.
+    The network's name is this test's own: the warning is given once per entry and process, and
+    tests/mj/test_kernel.py builds ``small`` with this law too."""
+    c = small_network(spring_that_allocates, name="small_warned")
     with caplog.at_level(logging.WARNING, logger="hdm_mj.network.jit"):
         kernels = c.njit()
     assert kernels.needs_nrt is not None and "zeros" in kernels.needs_nrt
