@@ -43,7 +43,7 @@ from hdm_mj.mount import MountModel, load_model
 from hdm_mj.mount.params import parse_mount
 from hdm_mj.rig import DrivenLinearSystem, sweep
 from hdm_mj.rig.lanes import CONTRACTION_FLOOR, SETTLE_SHARE
-from hdm_mj.rig.harmonic import FORCE, engine_for, harmonic_batch
+from hdm_mj.rig.harmonic import FORCE, engine_for, harmonic_batch, operating_point
 from hdm_mj.rig.observers import observer_states
 
 TARGET_ERROR = 1e-6
@@ -488,7 +488,7 @@ def stability_steps(model, freq_hz) -> np.ndarray:
     preload is inside RK4's stability region (|R(h lambda)| <= 1): below it any RK4 run diverges."""
     from hdm_mj.rig.linear import CONSERVED_POLE_RATIO, rk4_amplification
 
-    p = DrivenLinearSystem.from_linear_system(model.linearized(PRELOAD)).poles()
+    p = operating_point(model, PRELOAD)[1].poles()
     p = p[np.abs(p) > CONSERVED_POLE_RATIO * np.abs(p).max()]
     n = np.ones(np.shape(freq_hz), np.int64)
     while True:
@@ -503,7 +503,7 @@ def linear_accurate_steps(model, freq_hz, target=TARGET_ERROR) -> np.ndarray:
     linearised at the preload, integrated by RK4, has its periodic K* within ``target`` of its exact
     K* (computed for the discrete map, as the rig's planner does): what a run of the nonlinear mount
     needs at least where it behaves like its linearisation (small amplitudes)."""
-    sysl = DrivenLinearSystem.from_linear_system(model.linearized(PRELOAD))
+    sysl = operating_point(model, PRELOAD)[1]
     w = 2 * np.pi * np.asarray(freq_hz, float)
     _, exact = sysl.response(w)
     n = stability_steps(model, freq_hz).astype(float)
@@ -536,7 +536,7 @@ def print_budget(model, batch, res, t_lsoda, lsoda_calls, t_rig, t_engine, t_pla
     taken = res.info["steps"] / N
     two_linear = float(np.mean(2 * linear_accurate_steps(model, res.freq_hz)))
     stable = float(np.mean(stability_steps(model, res.freq_hz)))
-    _, K_linear = DrivenLinearSystem.from_linear_system(model.linearized(PRELOAD)).response(2 * np.pi * res.freq_hz)
+    _, K_linear = operating_point(model, PRELOAD)[1].response(2 * np.pi * res.freq_hz)
     start_off = float(np.min(np.abs(K_linear - res.K) / np.abs(res.K)))
     ratio_at = lambda steps, ns, over: t_lsoda / (N * (steps * ns * 1e-9 + over))  # noqa: E731
     print(f"  what 1000x asks                       : LSODA {lsoda_calls / N:.0f} right-hand-side calls per case at "

@@ -157,8 +157,8 @@ def render(e: Expr, var: Callable[[Hashable], str], name: Callable[[Hashable], s
 
     With ``reciprocal`` a division by a constant is rendered as a product with its reciprocal:
     ``reciprocal(key)`` spells a parameter's (None: keep the division), a nonzero number's is its
-    literal. A product costs a fraction of a division (the default mount's kernel ran 1.22x faster
-    with its 24 divisions so written); the result may differ from the division's in the last bit,
+    literal. A product costs a fraction of a division (the rig's engine ran the default mount 1.22x
+    faster with its kernel's 24 divisions so written); the result may differ from the division's in the last bit,
     and both forms of a network (literal, vector) give the same bits.
     """
     return _render(e, (var, name, param, reciprocal), readable)[0]

@@ -194,12 +194,12 @@ class HarmonicDrive:
         Z = np.linalg.solve(S, self.b[..., None])[..., 0]
         return Z, self.output(Z)
 
-    def rk4(self, dt: np.ndarray, steps_per_period=None, *, output: bool = True):
+    def rk4(self, dt: np.ndarray, steps_per_period=None):
         """RK4's periodic response at steps ``dt`` (W,) (see :meth:`DrivenLinearSystem.rk4_orbit`):
-        (Z, Y or None without ``output``, M or None without ``steps_per_period``)."""
+        (Z, Y, M or None without ``steps_per_period``)."""
         Z, R = self.rk4_orbit_and_step_map(dt)
         M = None if steps_per_period is None else matrix_powers(R, steps_per_period)
-        return Z, self.output(Z) if output else None, M
+        return Z, self.output(Z), M
 
     def rk4_orbit_and_step_map(self, dt: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(Z, R): RK4's periodic state amplitudes at steps ``dt`` (W,) and the linear part R(h A)
