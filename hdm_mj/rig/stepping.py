@@ -20,7 +20,7 @@ from hdm_mj.rig import lanes as ln
 
 NX, NY, NU, IV, IX, IP, JF = 1, 1, 1, 0, 1, -1, 0
 RESYNC = ln.PHASE_RESYNC
-COMPILED = ("inputs", "half_turn", "rk4_step", "monitor", "step_lanes", "group")
+COMPILED = ("inputs", "half_turn", "rk4_step", "monitor", "monitor_start", "monitor_end", "step_lanes", "group")
 
 
 def kernel_many(ts, x, u, dx, y, p):  # the network's kernel: (N,), (NX, N), (NU, N), parameters -> (NX, N), (NY, N)
@@ -68,22 +68,38 @@ def rk4_step(x, lf, u, y, ys, k, xt, p):
             x[i, l] += lf[ln.DT, l] / 6.0 * (k[0, i, l] + 2.0 * k[1, i, l] + 2.0 * k[2, i, l] + k[3, i, l])
 
 
-def monitor(acc, mj, mk, mlev, y, l, kw, n, c, mon_out):
-    """Lane l's window statistics (see :data:`hdm_mj.rig.lanes.MONITOR_KINDS`) with the outputs
-    ``y`` at the start of its step ``kw`` (0-based) of ``n``: restarted at the window's first
-    step, written to its case's row of ``mon_out`` at the last (so a case keeps its last window)."""
+def monitor(acc, mj, mk, mlev, y):
+    """Add the outputs ``y`` at the start of a step to every lane's window statistics (see
+    :data:`hdm_mj.rig.lanes.MONITOR_KINDS`), one statistic at a time over all lanes: no branch
+    inside a lane loop, so each loop vectorises (the per-lane form, which branched on the kind and
+    the window's first and last step, cost wang2005's sweep 7.7 %). Idle lanes accumulate too; their
+    values are never read (a lane's statistics restart at each window's end, :func:`monitor_end`)."""
+    L = y.shape[1]
     for m in range(mj.shape[0]):
-        v = y[mj[m], l]
-        if kw == 0:
-            acc[m, l] = math.inf if mk[m] == ln.MON_MIN else 0.0
+        j, level = mj[m], mlev[m]
         if mk[m] == ln.MON_MIN:
-            acc[m, l] = min(acc[m, l], v)
+            for l in range(L):
+                acc[m, l] = min(acc[m, l], y[j, l])
         elif mk[m] == ln.MON_SHARE_ABOVE:
-            acc[m, l] += 1.0 if v > mlev[m] else 0.0
+            for l in range(L):
+                acc[m, l] += 1.0 if y[j, l] > level else 0.0
         else:
-            acc[m, l] += 1.0 if v <= mlev[m] else 0.0
-        if kw == n - 1:
-            mon_out[c, m] = acc[m, l] if mk[m] == ln.MON_MIN else acc[m, l] / n
+            for l in range(L):
+                acc[m, l] += 1.0 if y[j, l] <= level else 0.0
+
+
+def monitor_start(acc, mk, l):
+    """Lane l's window statistics restarted (none seen: the lowest sample +inf, the counts 0)."""
+    for m in range(mk.shape[0]):
+        acc[m, l] = math.inf if mk[m] == ln.MON_MIN else 0.0
+
+
+def monitor_end(acc, mk, l, n, c, mon_out):
+    """Lane l's window of ``n`` steps has ended: its statistics written to case c's row of
+    ``mon_out`` (so a case keeps its last window's) and restarted for the next window."""
+    for m in range(mk.shape[0]):
+        mon_out[c, m] = acc[m, l] if mk[m] == ln.MON_MIN else acc[m, l] / n
+    monitor_start(acc, mk, l)
 
 
 def step_lanes(x, lf, li, u, y, ys, k, xt, hist, every, p, mon, acc, mon_out):
@@ -108,6 +124,8 @@ def step_lanes(x, lf, li, u, y, ys, k, xt, hist, every, p, mon, acc, mon_out):
         if r >= 0:
             for j in range(NY):
                 hist[r, j] = y[j, 0]
+        if mj.shape[0] > 0:
+            monitor(acc, mj, mk, mlev, y)
         steps += 1
         ended = False
         for l in range(L):
@@ -116,11 +134,11 @@ def step_lanes(x, lf, li, u, y, ys, k, xt, hist, every, p, mon, acc, mon_out):
             F = y[JF, l]
             lf[ln.AR, l] += F * lf[ln.CS, l]
             lf[ln.AI, l] += F * lf[ln.SS, l]
-            if mj.shape[0] > 0:
-                monitor(acc, mj, mk, mlev, y, l, li[ln.KW, l], li[ln.N, l], li[ln.CASE, l], mon_out)
             kw = li[ln.KW, l] + 1
             li[ln.KW, l] = kw
             if kw == li[ln.N, l]:
+                if mj.shape[0] > 0:
+                    monitor_end(acc, mk, l, kw, li[ln.CASE, l], mon_out)
                 li[ln.ENDED, l] = 1
                 ended = True
             elif kw % RESYNC == 0:
@@ -142,6 +160,8 @@ def group(order, x0, fcase, icase, H0, D, lanes, fout, iout, x_out, trace, hist,
     x, xb, zp, Fp, lf, li, H = ln.new_lanes(NX, L)
     work = np.zeros((5, NX))
     acc = np.zeros((mon[0].shape[0], L))
+    for l in range(L):
+        monitor_start(acc, mon[1], l)
     for l in range(L):
         ln.load(l, order[l], x0, fcase, icase, H0, x, xb, lf, li, H)
     nxt, active, lane_steps = L, L, 0
