@@ -125,3 +125,18 @@ def test_extrapolated_frequencies_are_marked_and_warned(capsys, wang, lumped_mod
     assert res.extrapolated.all()
     assert "outside the rubber's identified dynamic data" in res.problems()[0]
     assert not sweep(lumped_model, [1000.0], [1e-4], [800.0], method="linear").extrapolated.any()
+
+
+@pytest.mark.parametrize("freq, amp, preload", [
+    (np.geomspace(1, 100, 7), [1e-4, 2e-4, 1e-3], [0.0, 800.0]),
+    (5.0, 1e-3, 800.0),
+    ([1.0, 2.0], [1e-3], [1.0, 2.0, 3.0]),
+])
+def test_harmonic_cases_are_the_grid_frequency_slowest_preload_fastest(freq, amp, preload):
+    """The flat case arrays are np.meshgrid(..., indexing="ij") raveled (an independent spelling
+    of the same grid): the sweep's results and CSV rows are in that order."""
+    from hdm_mj.rig.checks import harmonic_cases
+
+    grid = np.meshgrid(np.atleast_1d(freq), np.atleast_1d(amp), np.atleast_1d(preload), indexing="ij")
+    for expected, got in zip(grid, harmonic_cases(freq, amp, preload)):
+        assert np.array_equal(expected.ravel(), got)
