@@ -176,9 +176,9 @@ class Engine:
         order = np.argsort(-cost, kind="stable").astype(np.int64)
         g = max(1, min(N, groups if groups is not None else (1 if workers <= 1 else 4 * workers)))
         parts = [np.ascontiguousarray(order[i::g]) for i in range(g)]
-        mon, mon_out = self._monitors(monitors, N)
+        *mon, mon_out = self._monitors(monitors, N)
         args = (x0, fcase, icase, H0, D, int(lanes), fout, iout, x_end, trace, np.zeros((0, 0)), 1,
-                self._vector(parameters), mon, mon_out)
+                self._vector(parameters), *mon, mon_out)
         lane_steps, done = 0, 0
         if workers <= 1 or g == 1:
             for p in parts:
@@ -201,7 +201,8 @@ class Engine:
                             mon_out if len(monitors) else None)
 
     def _monitors(self, monitors, N: int):
-        """The compiled form of ``monitors`` (outputs, kinds, levels) and its (N, M) result array."""
+        """The compiled form of ``monitors``: its outputs, kinds and levels (three arrays) and its
+        (N, M) result array."""
         from .lanes import MONITOR_KINDS
 
         outs, kinds, levels = [], [], []
@@ -213,8 +214,8 @@ class Engine:
             outs.append(int(j))
             kinds.append(MONITOR_KINDS[kind])
             levels.append(float(level))
-        mon = (np.array(outs, np.int64), np.array(kinds, np.int64), np.array(levels, float))
-        return mon, np.full((N, len(outs)), np.nan)
+        return (np.array(outs, np.int64), np.array(kinds, np.int64), np.array(levels, float),
+                np.full((N, len(outs)), np.nan))
 
     def record(self, x0, *, d0: float, amp: float, omega: float, preload: float, steps_per_period: int,
                periods: int, every: int = 1, parameters: np.ndarray | None = None

@@ -148,13 +148,17 @@ def step_lanes(x, lf, li, u, y, ys, k, xt, hist, every, p, mon, acc, mon_out):
             return steps
 
 
-def group(order, x0, fcase, icase, H0, D, lanes, fout, iout, x_out, trace, hist, every, p, mon, mon_out):
+def group(order, x0, fcase, icase, H0, D, lanes, fout, iout, x_out, trace, hist, every, p, mon_outputs, mon_kinds,
+          mon_levels, mon_out):
     """Run the cases ``order`` in ``lanes`` lanes until each has ended; returns the lane steps.
 
     With a history (``hist`` with rows), the one case is recorded instead: its windows are run
     as they are (no settling steps, no levels) until its window budget, sampling every
     ``every`` steps. ``p``: the network's parameter vector, passed to every kernel call.
-    ``mon`` = (outputs, kinds, levels) of the window statistics written to ``mon_out`` (N, M)."""
+    ``mon_outputs``, ``mon_kinds``, ``mon_levels``: the window statistics written to ``mon_out``
+    (N, M), as three arrays rather than one tuple (numba types a tuple argument in Python at each
+    call: 50 us, four times the integration of a small mount's case)."""
+    mon = (mon_outputs, mon_kinds, mon_levels)
     nc = order.shape[0]
     L = min(lanes, nc)
     x, xb, zp, Fp, lf, li, H = ln.new_lanes(NX, L)
