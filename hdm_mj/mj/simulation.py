@@ -24,7 +24,7 @@ import numpy as np
 from ..frames import Table
 from ..rig.results import CAVITATION_OUTPUTS
 from ..units import column_name, in_unit
-from .divergence import DivergenceWatch
+from .divergence import DivergenceWatch, SimulationDiverged
 from .geometry import site_forces
 
 __all__ = ["SimulationResult", "Chunk", "run", "collect", "DEFAULT_CHUNK_RECORDS", "record_bytes", "HDM_COLUMNS",
@@ -205,6 +205,7 @@ def result_of(scene, chunk: Chunk) -> SimulationResult:
         i, adr = b.actuator_id, b.act_adr
         u = b.model.inputs(v=V[:, i], x=L[:, i], preload=b.preload)
         _, y = b.model.compiled.evaluate_many(T, a["act"][:, adr:adr + b.n_states], u)
+        _check_outputs(scene, b, T, y)
         rec = {name: y[:, j] for j, name in enumerate(b.model.output_names)}
         rec.update(deflection=L[:, i].copy(), velocity=V[:, i].copy(), force_mujoco=-F[:, i])
         rng = b.table_range()
@@ -229,6 +230,22 @@ def result_of(scene, chunk: Chunk) -> SimulationResult:
     return SimulationResult(scene.path.stem, T.copy(), mounts, others, a["qpos"].copy(), scene.excitation,
                             steps=chunk.steps.copy(), poses=poses, roles=roles, rotational=rotational,
                             site_forces=sites)
+
+
+def _check_outputs(scene, binding, T: np.ndarray, y: np.ndarray) -> None:
+    """A mount output that is not finite where the run's states are (the divergence watch has
+    checked them): a law evaluated outside its domain, e.g. a division by a volume that reached
+    zero. Raised as a divergence naming the mount, the output and the time, before the chunk is
+    handed to any sink, rather than written to mounts.csv as inf or NaN."""
+    bad = ~np.isfinite(y)
+    if not bad.any():
+        return
+    k, j = (int(v[0]) for v in np.nonzero(bad))
+    name = binding.model.output_names[j]
+    raise SimulationDiverged(
+        f"{scene.path}: HDM '{binding.actuator}' output '{name}' is {y[k, j]} at t = {T[k]:.6g} s while its states "
+        f"are finite: a law of mount '{binding.model.name}' was evaluated outside its domain there (check its "
+        f"parameters, or the excitation that drove it there)")
 
 
 def join(parts: list[SimulationResult]) -> SimulationResult:

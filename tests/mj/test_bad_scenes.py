@@ -209,3 +209,23 @@ def test_mujocos_warnings_go_to_python_logging_not_to_a_log_file(tmp_path, monke
         mujoco.mj_step(m, d)
     assert "Nan, Inf or huge value in QVEL" in caplog.text
     assert not (tmp_path / "MUJOCO_LOG.TXT").exists()
+
+
+def test_a_mount_output_not_finite_at_finite_states_stops_the_run_naming_it(tmp_path, monkeypatch):
+    """A law that gives inf at a finite state (here made so by wrapping the mount's evaluation)
+    must not reach mounts.csv as a number: the run stops naming the mount, the output and the time."""
+    s = load_scene(_scene(tmp_path))
+    compiled = s.mounts[0].model.compiled
+    real = compiled.evaluate_many
+    j = s.mounts[0].model.output_names.index("p_upper")
+
+    def poisoned(t, x, u):
+        dx, y = real(t, x, u)
+        y[-1, j] = np.inf
+        return dx, y
+
+    monkeypatch.setattr(compiled, "evaluate_many", poisoned)
+    with pytest.raises(SimulationDiverged) as err:
+        s.simulate(0.01)
+    msg = str(err.value)
+    assert "HDM 'mount'" in msg and "'p_upper'" in msg and "inf" in msg and "t = " in msg
