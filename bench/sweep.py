@@ -32,6 +32,7 @@ lumped mount), >= 200 (default mount, issue 12), ns per case-step within 2x of t
 from __future__ import annotations
 
 import ast
+import dataclasses
 import math
 import sys
 import time
@@ -526,7 +527,10 @@ def print_budget(model, batch, res, t_lsoda, lsoda_calls, t_rig, t_engine, t_pla
       (:func:`linear_accurate_steps`): any fixed-step RK4 run started on the linearisation's
       orbit, which misses the nonlinear one by more than 1e-6 in every case (printed), so one
       window must correct the start before one can give K*; no estimate of the step's error;
-    - one period at RK4's stability limit (:func:`stability_steps`)."""
+    - one period at RK4's stability limit (:func:`stability_steps`);
+    - the rig's own steps from a start on its settled orbit (its end states), with its plan and
+      linear quasi-Newton start unchanged: what the best start any planner could compute would
+      leave of the engine's steps (the windows that certify K* settled and resolved)."""
     N = res.K.size
     n0 = batch.steps_per_period.astype(float)
     budget = t_lsoda / 1000 / N
@@ -546,7 +550,11 @@ def print_budget(model, batch, res, t_lsoda, lsoda_calls, t_rig, t_engine, t_pla
     print(f"  the rig's steps per case              : {taken:.0f} taken ({ratio_at(taken, ns_step, 0.0):.0f} x if nothing "
           f"but the engine took time); the fewest its certified schedule can take "
           f"(2 + 2 windows at its planned levels) {fewest:.0f}: {ratio_at(fewest, ns_step, planning + rest):.0f} x "
-          f"({ratio_at(fewest, ns_step, 0.0):.0f} x with free planning)")
+          f"({ratio_at(fewest, ns_step, rest):.0f} x with free planning)")
+    _, settled = settled_orbits(model, res, res.info["rtol"])
+    best = float(engine_for(model).run(dataclasses.replace(batch, x0=settled.x_end)).steps.mean())
+    print(f"  from a start on its settled orbit     : {best:.0f} steps per case: "
+          f"{ratio_at(best, ns_step, planning + rest):.0f} x ({ratio_at(best, ns_step, rest):.0f} x with free planning)")
     print(f"  any fixed-step RK4 run                : the linearisation's K* misses the nonlinear K* by at least "
           f"{start_off:.1e} in every case, so a run started on its orbit takes one window to correct the start and one "
           f"to give K*: two periods at the linearisation's 1e-6 step, {two_linear:.0f} steps per case, give at most "
