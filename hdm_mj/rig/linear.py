@@ -24,6 +24,7 @@ import math
 import numpy as np
 
 from ..errors import ParameterError
+from .planning_kernels import kernels
 
 __all__ = ["DrivenLinearSystem", "HarmonicDrive", "matrix_powers", "rk4_amplification", "settle_time_constant",
            "CONSERVED_POLE_RATIO"]
@@ -96,14 +97,17 @@ class DrivenLinearSystem:
         return (T @ V0) @ np.linalg.solve(W0.T @ V0, W0.T / np.diag(T)[None, :])
 
     @cached_property
-    def _eye(self) -> np.ndarray:
-        return np.eye(self.n)
-
-    @cached_property
-    def _complex(self) -> tuple[np.ndarray, np.ndarray]:
-        """(A, I) as complex: numpy would cast them, entry by entry and at each call, where they
-        meet complex operands (the same values; casting inside a broadcast is the slow part)."""
-        return self.A.astype(complex), self._eye.astype(complex)
+    def _planning(self) -> tuple:
+        """What the planning kernels take of the system (:mod:`~hdm_mj.rig.planning_kernels`):
+        (A, its balancing d, the driven states, b_x, b_v, c, d_x, d_v, the moving poles fastest
+        first, the slowest time constant), computed once."""
+        A, b_x, b_v, c = (np.ascontiguousarray(v, float) for v in (self.A, self.b_x, self.b_v, self.c))
+        k = kernels(1)
+        p = self._poles
+        p = p[np.abs(p) > CONSERVED_POLE_RATIO * np.abs(p).max()] if p.size else p
+        p = np.ascontiguousarray(p[np.argsort(-np.abs(p), kind="stable")], complex)
+        return (A, k.balance_scaling(A), k.driven_states(A, b_x, b_v), b_x, b_v, c, float(self.d_x),
+                float(self.d_v), p, float(self._settle[0]))
 
     def held_state(self) -> np.ndarray:
         """The state per unit deflection held constant: the moving modes settled (A z = -b_x on
@@ -150,48 +154,35 @@ class DrivenLinearSystem:
 
 class HarmonicDrive:
     """A :class:`DrivenLinearSystem` driven by x = e^{j w t} at the angular frequencies of a set of
-    cases: the drive vector b(s) = s b_v + b_x (s = j w) and the feedthrough s d_v are formed once,
-    for the exact response and for every RK4 step size tried (the step planning evaluates the RK4
-    response of the same cases several times, and at n = 3 states numpy's per-call cost, not the
-    arithmetic, is the time).
-
-    Every number is computed case by case (elementwise, or stacked products of each case's own
-    matrices and vectors, never a product over the case axis), so a case's results do not depend
-    on the cases evaluated beside it or on their number: :meth:`take` of a subset gives the same
-    bits as the whole set. (The output y = c z is a dot product per case for that reason: one
-    matrix-vector product over all cases lets BLAS round a case differently with its place in the
-    batch, as it did for the 19 states of wang2005.)
+    cases, its responses computed by :mod:`~hdm_mj.rig.planning_kernels` case by case, so a
+    case's results do not depend on the cases evaluated beside it or on their number: :meth:`take`
+    of a subset gives the same bits as the whole set. (The output y = c z is a dot product per
+    case for that reason: one matrix-vector product over all cases lets BLAS round a case
+    differently with its place in the batch, as it did for the 19 states of wang2005.)
     """
 
-    __slots__ = ("system", "omega", "s", "b", "feed")
+    __slots__ = ("system", "omega")
 
     def __init__(self, system: DrivenLinearSystem, omega):
         self.system = system
-        self.omega = np.atleast_1d(np.asarray(omega, float))
-        self.s = 1j * self.omega
-        self.b = self.s[:, None] * system.b_v + system.b_x
-        self.feed = self.s * system.d_v
+        self.omega = np.ascontiguousarray(np.atleast_1d(np.asarray(omega, float)))
 
     def take(self, index) -> HarmonicDrive:
-        """The drive of the cases ``index`` (an index array or mask), without recomputing it."""
-        part = object.__new__(HarmonicDrive)
-        part.system, part.omega, part.s, part.b, part.feed = (
-            self.system, self.omega[index], self.s[index], self.b[index], self.feed[index])
-        return part
+        """The drive of the cases ``index`` (an index array or mask)."""
+        return HarmonicDrive(self.system, self.omega[index])
 
     def output(self, Z: np.ndarray, *, first: int | None = None) -> np.ndarray:
         """y = c z + d_x + s d_v for state amplitudes Z (W, n), one dot product per case (of the
         ``first`` cases only, given)."""
         sy = self.system
-        return (Z[:, None, :] @ sy.c)[:, 0] + sy.d_x + (self.feed if first is None else self.feed[:first])
+        m = Z.shape[0] if first is None else first
+        return kernels(m).outputs(sy._planning[5], np.ascontiguousarray(Z[:m], complex), sy._planning[6],
+                                  self.omega[:m], sy._planning[7])
 
     def exact(self) -> tuple[np.ndarray, np.ndarray]:
         """Exact harmonic response: state amplitudes (W, n) and output (W,)."""
         sy = self.system
-        A_c, eye_c = sy._complex
-        S = self.s[:, None, None] * eye_c
-        S -= A_c
-        Z = np.linalg.solve(S, self.b[..., None])[..., 0]
+        Z = kernels(self.omega.size).exact_responses(*sy._planning[:5], self.omega)
         return Z, self.output(Z)
 
     def rk4(self, dt: np.ndarray, steps_per_period=None):
@@ -205,92 +196,22 @@ class HarmonicDrive:
         """(Z, R): RK4's periodic state amplitudes at steps ``dt`` (W,) and the linear part R(h A)
         of its step (real, (W, n, n)); R^n is the period map (:func:`matrix_powers`)."""
         sy = self.system
-        w = self.omega
-        A_c, eye_c = sy._complex
-        R, G = _rk4_maps(sy.A, A_c, sy._eye, self.b, w, dt)
-        # R is real: exp(j w h) I - R casts it to complex entry by entry, as R.astype(complex) would
-        S = np.exp(1j * w * dt)[:, None, None] * eye_c
-        S -= R
-        Z = np.linalg.solve(S, G[..., None])[..., 0]
-        return Z, R
+        h = np.ascontiguousarray(np.broadcast_to(np.asarray(dt, float), self.omega.shape))
+        return kernels(h.size).rk4_orbits(*sy._planning[:5], self.omega, h)
 
 
 def matrix_powers(R: np.ndarray, steps) -> np.ndarray:
-    """R[c]^steps[c] for every case c, by repeated squaring batched over the cases.
-
-    Bit by bit from the lowest: out <- out power where the bit is set, then power <- power^2, so
-    each case gets the same products in the same order as alone. Small matrices multiply all cases
-    at each bit and keep the product where it is set (numpy's per-call cost is the time there);
-    larger ones multiply only those cases, taken by falling exponent so that the cases still
-    squaring are a leading slice.
-    """
-    k = np.broadcast_to(np.asarray(steps, np.int64), R.shape[:1])
-    eye = np.broadcast_to(np.eye(R.shape[-1]), R.shape)
-    levels = int(k.max()).bit_length() if k.size else 0
-    if levels == 0:
-        return eye.copy()
-    if R.shape[-1] <= _SMALL_POWERS:
-        bits = ((k[None, :] >> np.arange(levels)[:, None]) & 1).astype(bool)[:, :, None, None]
-        out, power = eye, R
-        for level in range(levels):
-            out = np.where(bits[level], out @ power, out)
-            if level + 1 < levels:
-                power = power @ power
-        return out
-    order = np.argsort(-k, kind="stable")
-    k = k[order]
-    shifted = k[None, :] >> np.arange(levels + 1)[:, None]
-    set_bits = [np.flatnonzero(b) for b in (shifted[:levels] & 1).astype(bool)]
-    live = np.count_nonzero(shifted[1:], axis=1)  # cases still squaring after each level
-    out, power = eye.copy(), R[order]
-    for level, sel in enumerate(set_bits):
-        if sel.size == out.shape[0]:
-            out = out @ power
-        elif sel.size:
-            out[sel] = out[sel] @ power[sel]
-        if live[level]:
-            power = power[:live[level]] @ power[:live[level]]
-    result = np.empty_like(out)
-    result[order] = out
-    return result
-
-
-#: up to this many states matrix_powers multiplies every case at every bit
-_SMALL_POWERS = 8
+    """R[c]^steps[c] for every case c, by repeated squaring (from the lowest bit: out <- out power
+    where the bit is set, then power <- power^2)."""
+    R = np.ascontiguousarray(R, float)
+    k = np.ascontiguousarray(np.broadcast_to(np.asarray(steps, np.int64), R.shape[:1]))
+    return kernels(k.size).matrix_powers(R, k)
 
 
 def rk4_amplification(z) -> np.ndarray:
     """RK4's stability function R(z) = 1 + z + z^2/2 + z^3/6 + z^4/24."""
     z = np.asarray(z)
     return 1 + z * (1 + z / 2 * (1 + z / 3 * (1 + z / 4)))
-
-
-def _rk4_maps(A, A_c, eye, b, w, h):
-    """One RK4 step of z' = A z + b e^{j w t}: z_{k+1} = R z_k + G e^{j w t_k}, per case (R real)."""
-    hA = h[:, None, None] * A
-    # R = I + hA (I + hA/2 (I + hA/3 (I + hA/4))), evaluated in that order in three buffers: at 19
-    # states the (N, n, n) temporaries are half a megabyte each and fresh pages cost more than
-    # the arithmetic (X + I in place is I + X: addition commutes exactly)
-    X = hA / 4
-    X += eye
-    S = hA / 3
-    Y = S @ X
-    Y += eye
-    np.divide(hA, 2, out=S)
-    np.matmul(S, Y, out=X)
-    X += eye
-    R = np.matmul(hA, X, out=Y)
-    R += eye
-    half = np.exp(0.5j * w * h)[:, None]
-    # the stages with z_k = 0: k1 = b, k2 = A h/2 k1 + b e^{jwh/2}, k3 = A h/2 k2 + b e^{jwh/2},
-    # k4 = A h k3 + b e^{jwh}
-    Ab = lambda v: np.einsum("ij,cj->ci", A_c, v)  # noqa: E731
-    h_half, b_half = 0.5 * h[:, None], b * half
-    k2 = h_half * Ab(b) + b_half
-    k3 = h_half * Ab(k2) + b_half
-    k4 = h[:, None] * Ab(k3) + b_half * half
-    G = h[:, None] / 6 * (b + 2 * k2 + 2 * k3 + k4)
-    return R, G
 
 
 def settle_time_constant(poles: np.ndarray) -> tuple[float, float]:

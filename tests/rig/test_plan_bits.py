@@ -1,25 +1,41 @@
-"""The rig's per-case planning gives every case the same bits as main's planning did.
+"""The compiled per-case planning against the numpy planning it replaced, and against exact arithmetic.
 
-The reference is independent of the code under test: a frozen copy of main's ``plan_cases`` and
-``plan_steps`` (tests/rig/plan_frozen.py, the arithmetic as it was at 3d03df1). Main's plan of a
-case planned ALONE is the per-case value: main computed y = c z for all cases in one
-matrix-vector product, which BLAS rounds by a case's place in the batch, so on wang2005's 19
-states main's ``linear_error`` of a case in a batch differed in the last bits from the same case
-alone (its step counts and every other field did not, in these sweeps). The planning now computes
-y case by case and must match main's plan of each case alone, in any batch.
+Two independent references:
+
+- tests/rig/plan_frozen.py, a frozen copy of the numpy ``plan_cases``/``plan_steps`` (the
+  arithmetic as it was at 3d03df1), each case planned alone;
+- tests/rig/plan_exact.py, the planning's linear solves in exact rational arithmetic on the
+  frozen planner's float matrices.
+
+The compiled planner solves its LU systems balanced (powers of two, exact scalings), the frozen
+one raw. On wang2005 the raw solves lose up to ~1e-9 of K, 7 % of the RK4 error target at
+rtol 3e-7 (and up to 1e-8 of a state's amplitude): the frozen planner's error search then takes
+another path on some cases (its n chosen on rounding), and its H0 and D carry that rounding. So
+the comparison with the frozen planner is: window counts and dt of every case equal, step counts
+equal except on the cases where the search took another path (each of which meets the target
+against the exact error), the other fields within bounds that the frozen planner's own rounding
+sets (measured, stated per field), and the exact reference decides where they differ. What stays
+exact: a case planned alone equals it planned in any batch, shuffled, chunked, on any thread.
 """
 
 import numpy as np
 import pytest
 
+from hdm_mj.errors import ComputationError
 from hdm_mj.mount import load_model
-from hdm_mj.rig import harmonic, linear, plan
+from hdm_mj.rig import harmonic, linear, plan, planning_kernels
 from hdm_mj.rig.harmonic import engine_for, harmonic_batch, operating_point
+from hdm_mj.rig.linear import DrivenLinearSystem
 from hdm_mj.rig.plan import plan_cases, plan_steps
 
-from . import plan_frozen
+from . import plan_exact, plan_frozen
 
 STEP_FIELDS = plan_frozen.FIELDS[:6]
+
+#: bounds on |compiled - frozen| / (the field's largest magnitude in the case), cases with equal
+#: step counts: the frozen planner's rounding (measured 22 Dec 2026 up to lumped 1.2e-8 in H0;
+#: wang2005 3.4e-8 in x0, 7e-9 in D, 8e-6 in H0 at 300 N)
+BOUNDS = {"dt": 1e-15, "decay": 1e-15, "x0": 1e-6, "scales": 1e-7, "newton": 1e-4}
 
 
 @pytest.fixture(scope="module")
@@ -50,27 +66,117 @@ def _assert_same(got, want, what):
         assert np.array_equal(got[k], want[k]), f"{what}: field {k} differs"
 
 
-@pytest.mark.parametrize("mount, preload, rtol", [
-    ("lumped_model", 800.0, 1e-5), ("lumped_model", 0.0, 1e-7),
-    ("lumped_model", 800.0, 1e-13),  # beyond RK4's rounding floor: cases still short after the search
-    ("wang", 800.0, 1e-5), ("wang", 300.0, 3e-7),
-    ("free_decoupler", 800.0, 1e-5),
+def _deviation(got, want):
+    """Per case: max |got - want| over the case's entries / max |want| of the case."""
+    g, w = got.reshape(got.shape[0], -1), want.reshape(want.shape[0], -1)
+    scale = np.abs(w).max(axis=1)
+    return np.abs(g - w).max(axis=1) / np.where(scale > 0, scale, 1.0)
+
+
+def _final_count(system, f, n0, err):
+    """The step count the error search ended at (2 n0 - 1 or 2 n0): the one whose linear error is
+    the plan's, bit for bit."""
+    for n in (2 * n0 - 1, 2 * n0):
+        drive = system.harmonic(np.array([2 * np.pi * f]))
+        _, K, _ = drive.rk4(np.array([1.0 / (f * n)]))
+        _, K_exact = drive.exact()
+        if abs(K[0] - K_exact[0]) / abs(K_exact[0]) == err:
+            return n
+    raise AssertionError(f"{f} Hz: no count near 2 n0 = {2 * n0} gives the plan's linear error")
+
+
+@pytest.mark.parametrize("mount, preload, rtol, paths", [
+    ("lumped_model", 800.0, 1e-5, 0), ("lumped_model", 0.0, 1e-7, 0),
+    ("wang", 800.0, 1e-5, 0), ("wang", 300.0, 3e-7, 9),
+    ("free_decoupler", 800.0, 1e-5, 0),
 ])
-def test_each_case_of_a_wide_batch_has_mains_plan_of_that_case_alone(request, mount, preload, rtol):
+def test_each_case_of_a_wide_batch_has_the_frozen_plan_up_to_its_rounding(request, mount, preload, rtol, paths):
+    """``paths``: frequencies whose error search took another path (measured: wang2005 at 300 N
+    and rtol 3e-7, 9 of 67, the compiled n0 smaller in 7; the frozen planner's noisy error had
+    sent it further). Each such case meets the target against the exact error at the count its
+    search ended at (two checked: exact solves are slow)."""
     model = request.getfixturevalue(mount)
     system, x_eq, observers = _setting(model, preload)
     F, A = _wide_cases()
     got = _fields(plan_cases(system, x_eq, F, A, rtol=rtol, observers=observers))
     alone = [plan_frozen.plan_cases(system, x_eq, F[i:i + 1], A[i:i + 1], rtol=rtol, observers=observers)
              for i in range(F.size)]
-    _assert_same(got, {k: np.concatenate([a[k] for a in alone]) for k in plan_frozen.FIELDS}, model.name)
-    # and main's plan of the whole batch, up to the last bits of main's batch-rounded linear_error
-    wide = plan_frozen.plan_cases(system, x_eq, F, A, rtol=rtol, observers=observers)
-    for k in plan_frozen.FIELDS:
-        if k != "linear_error":
-            assert np.array_equal(got[k], wide[k]), f"{model.name}: field {k} differs from main's batch plan"
-    np.testing.assert_allclose(got["linear_error"], wide["linear_error"], rtol=1e-6)
+    want = {k: np.concatenate([a[k] for a in alone]) for k in plan_frozen.FIELDS}
+    for k in ("min_windows", "max_windows", "decay"):
+        np.testing.assert_array_equal(got[k], want[k], err_msg=k)
+    other = got["steps_per_period"] != want["steps_per_period"]
+    assert np.unique(F[other]).size == paths
+    same = ~other
+    for k, bound in BOUNDS.items():
+        dev = _deviation(got[k][same], want[k][same])
+        assert dev.max() <= bound, f"{model.name}: field {k} off by {dev.max():.2e} of its scale"
+    target = plan._target(rtol)
+    assert np.all(got["linear_error"] <= target)
+    # the linear error is the RK4 error of K, ~1e-7 or less: the frozen one is off by its rounding
+    np.testing.assert_allclose(got["linear_error"][same], want["linear_error"][same], rtol=0.2, atol=2e-9)
+    for i in np.flatnonzero(other)[::4][:2]:
+        n0 = int(got["steps_per_period"][i])
+        n = _final_count(system, F[i], n0, got["linear_error"][i])
+        exact = plan_exact.linear_error(system, F[i], n)
+        assert exact <= target and got["linear_error"][i] == pytest.approx(exact, rel=1e-5)
     assert got["steps_per_period"].max() > 4 * got["steps_per_period"].min()  # a wide plan
+
+
+def test_near_the_rounding_floor_the_compiled_search_ends_short_less_often(lumped_model):
+    """At rtol 1e-13 the target (3e-15) is at RK4's rounding floor: the frozen planner's searches
+    all end short (its raw solves' rounding is above the target), their last counts driven by
+    rounding; the compiled planner's reach it on more cases (measured 22 Dec 2026: 204 of the 268
+    cases short against 212; which ones differs, as the last counts are rounding's)."""
+    system, x_eq, observers = _setting(lumped_model, 800.0)
+    F, A = _wide_cases()
+    got = plan_cases(system, x_eq, F, A, rtol=1e-13, observers=observers)
+    want = plan_frozen.plan_cases(system, x_eq, F, A, rtol=1e-13, observers=observers)
+    target = plan._target(1e-13)
+    short, short_frozen = got.steps.linear_error > target, want["linear_error"] > target
+    assert short.sum() < short_frozen.sum()
+    np.testing.assert_array_equal(got.steps.max_windows, want["max_windows"])
+
+
+def test_the_compiled_plan_is_exact_to_rounding_where_the_frozen_one_is_not(wang):
+    """Against exact rational solves at wang2005's plan (800 N): the linear error at the count the
+    search ended at, D = |Z| at n0 and H0 from the exact inverse of (I - M + P) (M the frozen
+    R^n0: the compiled M sums its products in another order, ~1e-15 apart, which the inverse
+    amplifies at 1 Hz's 1453 steps to 4e-11). The frozen planner, at the same n0, is checked to be
+    further off in D and H0 (measured: 6e-10 to 6e-8), the reason for the bounds above."""
+    system, x_eq, observers = _setting(wang, 800.0)
+    F = np.array([1.0, 9.5, 60.0])
+    got = plan_cases(system, x_eq, F, 1e-4, rtol=1e-5, observers=observers)
+    for i, f in enumerate(F):
+        n0 = int(got.steps.steps_per_period[i])
+        n = _final_count(system, f, n0, got.steps.linear_error[i])
+        assert got.steps.linear_error[i] == pytest.approx(plan_exact.linear_error(system, f, n), rel=1e-6)
+        H0, D = plan_exact.newton_start(system, f, n0, observers)
+        np.testing.assert_allclose(got.scales[i], D, rtol=1e-13, atol=0)
+        assert _deviation(got.newton[i:i + 1], H0[None])[0] <= 1e-10
+        frozen = plan_frozen.plan_cases(system, x_eq, F[i:i + 1], 1e-4, rtol=1e-5, observers=observers)
+        assert frozen["steps_per_period"][0] == n0
+        relative = lambda v: np.abs(v - D).max() / D.max()  # noqa: E731
+        assert relative(frozen["scales"][0]) > 1e3 * relative(got.scales[i])
+        assert _deviation(frozen["newton"], H0[None])[0] > 10 * _deviation(got.newton[i:i + 1], H0[None])[0]
+
+
+def test_the_frozen_planners_error_search_goes_astray_on_its_rounding(wang):
+    """The path that made one case of wang2005 at 300 N, rtol 3e-7 take 334 steps per period on
+    the frozen planner and 207 on this one (measured 22 Dec 2026): at n = 461 the frozen error is
+    3.6 times the target, the exact error 0.48 times; the compiled kernel's equals the exact one."""
+    system = operating_point(wang, 300.0)[1]
+    f, n = np.geomspace(0.3, 300.0, 67)[33], 461
+    target = plan._target(3e-7)
+    w = np.array([2 * np.pi * f])
+    _, K_exact = plan_frozen.response(system, w)
+    _, K, _ = plan_frozen.rk4_orbit(system, w, np.array([1.0 / (f * n)]))
+    frozen = abs(K[0] - K_exact[0]) / abs(K_exact[0])
+    drive = system.harmonic(w)
+    _, K_c, _ = drive.rk4(np.array([1.0 / (f * n)]))
+    compiled = abs(K_c[0] - drive.exact()[1][0]) / abs(drive.exact()[1][0])
+    exact = plan_exact.linear_error(system, f, n)
+    assert frozen > 3 * target and exact < 0.5 * target
+    assert compiled == pytest.approx(exact, rel=1e-6)
 
 
 @pytest.mark.parametrize("mount", ["lumped_model", "wang", "free_decoupler"])
@@ -91,35 +197,64 @@ def test_a_case_planned_alone_equals_it_planned_in_any_batch(request, mount):
         _assert_same(plan(chunk), pick(wide, chunk), f"{model.name} chunk of {chunk.size}")
 
 
-def test_plan_steps_options_keep_mains_plan(wang):
-    """The public plan_steps with its own minimum steps and windows (as static tests call it)."""
+def test_the_uncompiled_kernels_give_the_compiled_bits(wang):
+    """A process without numba (``hdm-mj static`` on the ahead-of-time engine) plans a few
+    frequencies with the kernels as plain Python: the same IEEE arithmetic, the same bits."""
+    system = operating_point(wang, 0.0)[1]
+    planning_kernels.compile_planning()
+    f = np.array([0.05, 3.0, 80.0])
+    args = (f, *system._planning, plan._TRIED, 32, plan._target(1e-5), plan.MAX_STEPS_PER_PERIOD, np.log(1e5), 2)
+    for a, b in zip(planning_kernels.plan_frequencies.py_func(*args), planning_kernels.plan_frequencies(*args)):
+        np.testing.assert_array_equal(a, b)
+
+
+def test_plan_steps_options_keep_the_frozen_plan(wang):
+    """The public plan_steps with its own minimum steps and windows (as static tests call it):
+    the frozen plan of each case, but for the error search's path on 2 of the 40 (measured 22 Dec
+    2026: 228 and 151 steps per period where the frozen planner's rounding gave 244 and 149)."""
     system = operating_point(wang, 800.0)[1]
     f = np.geomspace(0.05, 500.0, 40)
     got = plan_steps(f, system, rtol=1e-6, min_steps_per_period=64, min_windows=3)
-    for i in range(f.size):
-        want = plan_frozen.plan_steps(f[i:i + 1], system, rtol=1e-6, min_steps_per_period=64, min_windows=3)
-        for k, w in zip(STEP_FIELDS, want):
-            assert np.array_equal(getattr(got, k)[i:i + 1], w), f"case {i}: field {k}"
+    want = [dict(zip(STEP_FIELDS, plan_frozen.plan_steps(f[i:i + 1], system, rtol=1e-6, min_steps_per_period=64,
+                                                         min_windows=3))) for i in range(f.size)]
+    want = {k: np.concatenate([w[k] for w in want]) for k in STEP_FIELDS}
+    for k in ("min_windows", "max_windows", "decay"):
+        np.testing.assert_array_equal(getattr(got, k), want[k], err_msg=k)
+    same = got.steps_per_period == want["steps_per_period"]
+    assert np.count_nonzero(~same) == 2
+    np.testing.assert_array_equal(got.dt[same], want["dt"][same])
+    assert np.all(got.steps_per_period >= 64) and np.all(got.linear_error <= plan._target(1e-6))
+    np.testing.assert_allclose(got.linear_error[same], want["linear_error"][same], rtol=0.2, atol=2e-9)
 
 
-@pytest.mark.parametrize("n", [4, 12])  # both of matrix_powers' ways (all cases per bit, or the set ones)
-def test_matrix_powers_are_mains_repeated_squaring(n):
-    """Any exponents, 0 and 1 included, one case or many, against main's loop."""
+def test_a_plan_that_is_not_finite_is_an_error():
+    """A linearisation whose output does not respond (K = 0: the relative error is 0/0) is no plan."""
+    system = DrivenLinearSystem(np.array([[-10.0]]), np.array([1.0]), np.array([0.0]), np.array([0.0]), 0.0, 0.0)
+    with pytest.raises(ComputationError, match="not finite"):
+        plan_cases(system, np.zeros(1), np.array([1.0, 2.0]), 1e-3)
+    with pytest.raises(ComputationError, match="not finite"):
+        plan_steps([1.0], system)
+
+
+@pytest.mark.parametrize("n", [4, 12])
+def test_matrix_powers_are_the_frozen_repeated_squaring(n):
+    """Any exponents, 0 and 1 included, one case or many, against the frozen loop (the same
+    products in the same order; the sums within a product in their own order)."""
     rng = np.random.default_rng(3)
     R = np.eye(n) + 0.05 * rng.standard_normal((40, n, n))
     R *= 0.9995 / np.abs(np.linalg.eigvals(R)).max(axis=1)[:, None, None]  # no overflow at 5000 steps
     steps = np.concatenate([[0, 1, 2, 3, 4, 1023, 1024, 4437], rng.integers(0, 5000, 32)])
-    np.testing.assert_array_equal(linear.matrix_powers(R, steps), plan_frozen._matrix_powers(R, steps))
+    got, want = linear.matrix_powers(R, steps), plan_frozen._matrix_powers(R, steps)
+    assert np.all(_deviation(got, want) <= 1e-11)
+    np.testing.assert_array_equal(got[:2], plan_frozen._matrix_powers(R[:2], steps[:2]))  # 0 and 1: exact
     np.testing.assert_array_equal(linear.matrix_powers(R[:3], 0), np.broadcast_to(np.eye(n), (3, n, n)))
-    one = R[5:6], steps[5:6]
-    np.testing.assert_array_equal(linear.matrix_powers(*one), plan_frozen._matrix_powers(*one))
+    np.testing.assert_array_equal(linear.matrix_powers(R[5:6], steps[5:6]), got[5:6])
 
 
-def test_stable_steps_are_mains_search():
+def test_stable_steps_are_the_frozen_search():
     """Fast, lightly damped and conjugate poles over 10 uHz-10 kHz, a real pole slower than the
-    fastest pair but limiting first (the two fastest, checked first, pass where it fails): cases
-    placed at the first try, after tens of tries, and none suited within the 64 tries (main's
-    count after its last growth)."""
+    fastest pair but limiting first: cases placed at the first try, after tens of tries, and none
+    suited within the 64 tries (the frozen count after its last growth)."""
     rng = np.random.default_rng(5)
     slow = -rng.uniform(1, 50, 6) + 1j * rng.uniform(0, 3000, 6)
     poles = np.concatenate([slow, slow.conj(), [-8.5e4, -2.0 + 9e4j, -2.0 - 9e4j, -0.3]])
