@@ -4,13 +4,13 @@ frequencies geomspace(1, 100) x 0.1 and 1 mm, 800 N, rtol 1e-5) of its lumped mo
 and of wang2005 (19 states), and on 1000 cases of wang2005 (100 frequencies x 10 amplitudes
 0.1-2 mm, a sweep whose amplitudes share each frequency's plan).
 
-Baseline and candidate alternate call by call (so a change of machine load hits both alike),
-``--reps`` times each; printed: each one's median time and the median of the per-pair ratios
-old / new. The two plans are checked equal field by field first (the test suite proves it over a
-wider sweep, tests/rig/test_plan_bits.py). At wang2005's sizes the baseline's large temporaries
-leave glibc's heap trimmed for the candidate, whose fresh pages then cost more than alone (the
-1000 cases: 33 ms interleaved, 10 ms in harmonic_batch alone, measured 22 Dec 2026): the ratio
-is the conservative one.
+Baseline (the frozen numpy planner) and candidate (the compiled one, hdm_mj.rig.planning_kernels)
+alternate call by call (so a change of machine load hits both alike), ``--reps`` times each;
+printed: each one's median time and the median of the per-pair ratios old / new, and first how
+far the two plans are apart (step counts differing, largest deviation of H0 of a case with equal
+counts, in units of its largest entry): the compiled planner's balanced solves are exact to
+rounding where the frozen one's raw solves are not (tests/rig/test_plan_bits.py proves both over
+a wider sweep). The candidate is compiled (or loaded from numba's cache) before the timing.
 
     python bench/plan.py [--reps 400]
 """
@@ -44,19 +44,20 @@ def _fields(plan):
 
 
 def bench(model, F, A, reps):
-    """(main's median time, the new one's, the median of the per-pair ratios)."""
+    """(the frozen planner's median time, the compiled one's, the median of the per-pair ratios)."""
     eq, system = operating_point(model, PRELOAD)
     x_eq, observers = model.initial_state(eq), engine_for(model).observers
     new = lambda: plan_cases(system, x_eq, F, A, rtol=RTOL, observers=observers)  # noqa: E731
     old = lambda: plan_frozen.plan_cases(system, x_eq, F, A, rtol=RTOL, observers=observers)  # noqa: E731
-    # main rounds y = c z by batch position at 19 states (see HarmonicDrive): compare with main's
-    # plan of each case alone, its per-case value
     alone = [plan_frozen.plan_cases(system, x_eq, F[i:i + 1], A[i:i + 1], rtol=RTOL, observers=observers)
              for i in range(F.size)]
-    for name, got in zip(plan_frozen.FIELDS, _fields(new())):
-        want = np.concatenate([a[name] for a in alone])
-        if not np.array_equal(got, want):
-            raise SystemExit(f"{model.name}: field {name} differs from main's plan")
+    got = dict(zip(plan_frozen.FIELDS, _fields(new())))
+    want = {k: np.concatenate([a[k] for a in alone]) for k in plan_frozen.FIELDS}
+    same = got["steps_per_period"] == want["steps_per_period"]
+    g, w = got["newton"][same].reshape(same.sum(), -1), want["newton"][same].reshape(same.sum(), -1)
+    dev = (np.abs(g - w).max(axis=1) / np.abs(w).max(axis=1)).max() if same.any() else 0.0
+    print(f"  {model.name}: {np.count_nonzero(~same)} of {F.size} cases with other step counts; H0 of the others "
+          f"within {dev:.1e} of the frozen planner's")
     for _ in range(3):
         old(), new()
     t_old, t_new = np.empty(reps), np.empty(reps)
@@ -79,8 +80,8 @@ def main(argv):
     for model, F, A, r in ((MountModel(parse_mount(LUMPED, where="bench")), sweep_f, sweep_a, reps),
                            (wang, sweep_f, sweep_a, reps), (wang, wide_f, wide_a, max(5, reps // 40))):
         o, n, ratio = bench(model, F, A, r)
-        print(f"{model.name:24s} n = {model.compiled.n_states:2d}, {F.size:4d} cases: plan_cases main {o * 1e3:7.3f} ms, "
-              f"now {n * 1e3:7.3f} ms, median ratio main/now {ratio:5.2f} ({r} interleaved pairs)")
+        print(f"{model.name:24s} n = {model.compiled.n_states:2d}, {F.size:4d} cases: plan_cases frozen {o * 1e3:7.3f} ms, "
+              f"compiled {n * 1e3:7.3f} ms, median ratio frozen/compiled {ratio:5.2f} ({r} interleaved pairs)")
 
 
 if __name__ == "__main__":
