@@ -37,8 +37,9 @@ _ENGINES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 _POINTS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 _POINTS_PER_MODEL = 64
 _ENGINES_LOCK = threading.Lock()
-#: fewest distinct frequencies a planning thread gets (see harmonic_batch)
-_FREQUENCIES_PER_THREAD = 2048
+#: fewest distinct frequencies a planning thread gets, counted at a 19-state mount's cost (see
+#: harmonic_batch)
+_FREQUENCIES_PER_THREAD = 24
 
 
 def engine_for(model: MountModel) -> Engine:
@@ -76,13 +77,12 @@ def harmonic_batch(model: MountModel, F, A, P, *, rtol: float, workers: int = 1)
 
     With ``workers`` > 1 and at least :data:`_FREQUENCIES_PER_THREAD` distinct frequencies per
     chunk, the cases of a preload are planned in that many chunks on as many threads (the
-    planning is batched numpy, which releases the GIL; a case's plan does not depend on the cases
-    planned beside it, so the batch is the same bit for bit). Below that the threads cost more
-    than they save: a frequency is planned once for all its amplitudes, in large batches, and most
-    of the planning is numpy's per-call cost, under the GIL (measured 22 Dec 2026 on two cores
-    with another process on one, wang2005 at 64 to 4096 frequencies: two threads 4 % faster than
-    one at 4096, up to 66 % slower below, 1.6x slower in one run at 1000; the lumped mount 14 to
-    110 % slower)."""
+    planning is compiled and releases the GIL; a case's plan does not depend on the cases planned
+    beside it, so the batch is the same bit for bit). A frequency of an n-state mount counts
+    (2 + 0.01 n^3) / 70.6 (its planning takes about 2.3 us at 3 states, 70 us at wang2005's 19),
+    and a thread pool costs about 0.5 ms: measured 22 Dec 2026 on two shared cores, two threads
+    against one, wang2005 at 16 / 32 / 64 / 256 frequencies 1.03 / 1.13 / 1.40 / 1.54x, the 3-state
+    lumped mount 0.55x at 128 and 1.13x at 1024."""
     N = F.size
     observers = engine_for(model).observers
     planned = []  # (cases, plan, equilibrium deflection)
@@ -94,7 +94,8 @@ def harmonic_batch(model: MountModel, F, A, P, *, rtol: float, workers: int = 1)
         def plan(part, system=system, x_eq=x_eq):
             return part, plan_cases(system, x_eq, F[part], A[part], rtol=rtol, observers=observers)
 
-        chunks = min(workers, np.unique(F[idx]).size // _FREQUENCIES_PER_THREAD) if workers > 1 else 1
+        weight = (2.0 + 0.01 * system.n ** 3) / 70.6  # a frequency's planning, in 19-state frequencies
+        chunks = min(workers, int(np.unique(F[idx]).size * weight / _FREQUENCIES_PER_THREAD)) if workers > 1 else 1
         parts = [c for c in np.array_split(idx, max(1, chunks)) if c.size]
         if len(parts) == 1:
             plans = [plan(parts[0])]

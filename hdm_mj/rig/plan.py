@@ -15,6 +15,15 @@ number n of steps per period. Its plan comes from the mount linearised at its pr
 - **settling**: quasi-Newton steps of the period map start from the linear model's (see
   :mod:`hdm_mj.rig.engine`); the window budget is that of the linear model's natural decay
   from the start to the tolerance (a case needing more is reported as unsettled).
+
+In detail, per frequency: the stability search tries the counts of :data:`_TRIED`; the error
+search starts at n = 2 x that count and grows n by RK4's n^-4 law (up to 8 times) until the
+linear model's RK4 error in K meets the target; the coarse level is n0 = max(stable, (n + 1) // 2);
+the orbit Z and step map R are evaluated at n0, M = R^n0 by repeated squaring, and the engine's
+quasi-Newton start is H0 = -D^-1 (I - M + P)^-1 D with D = |Z| and P the conserved projector. The
+arithmetic is :mod:`~hdm_mj.rig.planning_kernels` (compiled, one frequency at a time, each from
+its own numbers: a case's plan is the same bits in any batch and on any thread). Its LU solves
+are balanced: the raw ones lose up to 1e-9 of K on wang2005, enough to steer the error search.
 """
 
 from __future__ import annotations
@@ -67,6 +76,7 @@ _TRIED = [MIN_STEPS_PER_PERIOD]
 for _ in range(64):
     _TRIED.append(math.ceil(_TRIED[-1] * 1.25))
 _TRIED = np.array(_TRIED, np.int64)
+
 
 def _stable_steps(freq: np.ndarray, poles: np.ndarray) -> np.ndarray:
     """Fewest steps per period with |R(h lambda)| <= |exp(h lambda)|^(1/2) on every pole: of the
@@ -168,10 +178,14 @@ def plan_cases(system: DrivenLinearSystem, x_eq: np.ndarray, freq_hz, amp_m, *, 
     X = np.ascontiguousarray(np.broadcast_to(np.asarray(amp_m, float).ravel(), f.shape))
     target = _target(rtol)
     mask = np.zeros(system.n, np.bool_) if observers is None else np.ascontiguousarray(observers, np.bool_)
+    x_eq = np.ascontiguousarray(x_eq, float)
+    if mask.shape != (system.n,) or x_eq.shape != (system.n,):  # the kernel does not check its indices
+        raise ValueError(f"plan_cases: observers {mask.shape} and x_eq {x_eq.shape} must have the system's "
+                         f"{system.n} states")
     try:
         dt, n0, wmax, err, decay, x0, H0, D, bad = kernels(f.size).plan_cases_kernel(
             f, X, *system._planning, _TRIED, target, MAX_STEPS_PER_PERIOD, math.log(1.0 / rtol), system._projector,
-            system._held_state, np.ascontiguousarray(x_eq, float), mask)
+            system._held_state, x_eq, mask)
     except (ZeroDivisionError, OverflowError):  # uncompiled: Python raises where IEEE gives inf or NaN
         bad = 0
     if bad >= 0:

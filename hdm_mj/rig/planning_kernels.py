@@ -23,11 +23,12 @@ from __future__ import annotations
 
 import math
 import sys
+import threading
 
 import numpy as np
 
-__all__ = ["compile_planning", "kernels", "plan_frequencies", "plan_cases_kernel", "rk4_orbits", "exact_responses", "outputs",
-           "matrix_powers", "stable_steps", "periodic_starts", "balance_scaling", "driven_states"]
+__all__ = ["compile_planning", "kernels", "plan_frequencies", "plan_cases_kernel", "rk4_orbits", "exact_responses",
+           "outputs", "matrix_powers", "stable_steps", "periodic_starts", "balance_scaling", "driven_states"]
 
 # numba's cache of these functions is keyed on this file: changing one recompiles them.
 
@@ -516,10 +517,11 @@ def plan_cases_kernel(freq, amp, A, d, driven, b_x, b_v, c, d_x, d_v, poles, slo
     return dt, n0, wmax, err, decay, x0, H0, D, bad
 
 
-COMPILED = ("_matmul", "_amplification_exceeds", "_stable_count", "stable_steps", "_solve_complex", "_solve_balanced", "balance_scaling", "driven_states", "_inverse",
-            "_exact", "_output", "outputs", "_rk4_orbit", "_drive", "rk4_orbits", "exact_responses", "_power", "matrix_powers",
-            "_start", "periodic_starts",
-            "_frequency_plan", "_windows", "plan_frequencies", "plan_cases_kernel")
+COMPILED = ("_matmul", "_amplification_exceeds", "_stable_count", "stable_steps", "_solve_complex",
+            "_solve_balanced", "balance_scaling", "driven_states", "_inverse", "_exact", "_output", "outputs",
+            "_rk4_orbit", "_drive", "rk4_orbits", "exact_responses", "_power", "matrix_powers", "_start",
+            "periodic_starts", "_frequency_plan", "_windows", "plan_frequencies",
+            "plan_cases_kernel")  # the entry point compile_planning checks: last
 
 
 #: up to this many items (frequencies, cases) a process without numba loaded computes them
@@ -537,15 +539,23 @@ def kernels(items: int):
 
 
 def compile_planning() -> None:
-    """Replace the functions by their numba compilations (idempotent; they call each other by their
-    module names, so all are replaced together)."""
+    """Replace the functions by their numba compilations (idempotent and thread safe: harmonic_batch
+    plans on several threads; they call each other by their module names, so all are replaced
+    together, the entry points last)."""
     g = globals()
     if hasattr(g["plan_cases_kernel"], "py_func"):
         return
-    import numba
+    with _COMPILING:
+        if hasattr(g["plan_cases_kernel"], "py_func"):
+            return
+        import numba
 
-    # IEEE division (numba's default raises on x / 0 and tests every divisor): a singular case
-    # gives inf or NaN, which the callers report
-    jit = numba.njit(cache=True, nogil=True, error_model="numpy")
-    for name in COMPILED:
-        g[name] = jit(g[name])
+        # IEEE division (numba's default raises on x / 0 and tests every divisor): a singular case
+        # gives inf or NaN, which the callers report
+        jit = numba.njit(cache=True, nogil=True, error_model="numpy")
+        for name in COMPILED:
+            if not hasattr(g[name], "py_func"):
+                g[name] = jit(g[name])
+
+
+_COMPILING = threading.Lock()
