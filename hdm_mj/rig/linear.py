@@ -102,7 +102,8 @@ class DrivenLinearSystem:
         (A, its balancing d, the driven states, b_x, b_v, c, d_x, d_v, the moving poles fastest
         first, the slowest time constant), computed once."""
         A, b_x, b_v, c = (np.ascontiguousarray(v, float) for v in (self.A, self.b_x, self.b_v, self.c))
-        k = kernels(1)
+        from . import planning_kernels as k  # (its two functions used here are never compiled)
+
         p = self._poles
         p = p[np.abs(p) > CONSERVED_POLE_RATIO * np.abs(p).max()] if p.size else p
         p = np.ascontiguousarray(p[np.argsort(-np.abs(p), kind="stable")], complex)

@@ -7,16 +7,19 @@ own inputs alone: a case planned alone, in any batch or on any thread gets the s
 product or sum ever runs over the case axis, and nothing is evaluated with fast-math).
 
 Complex arithmetic is written as numpy rounds it where that is cheap (z / 3 as z times the
-rounded 1/3, the drive's complex products with a zero imaginary part left out exactly), but the
-matrix products and the LU solves (partial pivoting on |re| + |im|, as LAPACK chooses) sum in
-their own order: the plans differ from numpy's batched planning in their last bits only
-(tests/rig/test_plan_bits.py).
+rounded 1/3, the drive's complex products with a zero imaginary part left out exactly); the
+matrix products sum in their own order, and the LU solves (partial pivoting on |re| + |im|, as
+LAPACK chooses) run on the system balanced by powers of two, where numpy's ran on the raw one and
+lost up to 1e-9 of K on wang2005: the plans differ from the numpy planner's by that planner's
+rounding, and where its error search took another path on it (tests/rig/test_plan_bits.py).
 
 The functions are plain Python until :func:`compile_planning` replaces each by its numba
 compilation (cached on disk, GIL released), so importing the rig does not import numba; a process
-that plans one frequency without numba (``hdm-mj static`` on the ahead-of-time engine) runs them
-as they are, with the same IEEE arithmetic (there a division by zero or an overflow raises
+that plans a few frequencies without numba (``hdm-mj static`` on the ahead-of-time engine) runs
+them as they are, with the same IEEE arithmetic (there a division by zero or an overflow raises
 instead of giving inf or NaN: the callers report either as a plan that is not finite).
+:func:`balance_scaling` and :func:`driven_states` run once per linearisation and are never
+compiled (their compilation would cost more than it saves).
 """
 
 from __future__ import annotations
@@ -518,7 +521,7 @@ def plan_cases_kernel(freq, amp, A, d, driven, b_x, b_v, c, d_x, d_v, poles, slo
 
 
 COMPILED = ("_matmul", "_amplification_exceeds", "_stable_count", "stable_steps", "_solve_complex",
-            "_solve_balanced", "balance_scaling", "driven_states", "_inverse", "_exact", "_output", "outputs",
+            "_solve_balanced", "_inverse", "_exact", "_output", "outputs",
             "_rk4_orbit", "_drive", "rk4_orbits", "exact_responses", "_power", "matrix_powers", "_start",
             "periodic_starts", "_frequency_plan", "_windows", "plan_frequencies",
             "plan_cases_kernel")  # the entry point compile_planning checks: last
