@@ -78,11 +78,11 @@ def harmonic_batch(model: MountModel, F, A, P, *, rtol: float, workers: int = 1)
     With ``workers`` > 1 and at least :data:`_FREQUENCIES_PER_THREAD` distinct frequencies per
     chunk, the cases of a preload are planned in that many chunks on as many threads (the
     planning is compiled and releases the GIL; a case's plan does not depend on the cases planned
-    beside it, so the batch is the same bit for bit). A frequency of an n-state mount counts
-    (2 + 0.01 n^3) / 70.6 (its planning takes about 2.3 us at 3 states, 70 us at wang2005's 19),
-    and a thread pool costs about 0.5 ms: measured 22 Dec 2026 on two shared cores, two threads
-    against one, wang2005 at 16 / 32 / 64 / 256 frequencies 1.03 / 1.13 / 1.40 / 1.54x, the 3-state
-    lumped mount 0.55x at 128 and 1.13x at 1024."""
+    beside it, so the batch is the same bit for bit). A frequency of an n-state mount counts as
+    (2 + 0.01 n^3) / (2 + 0.01 19^3) of a 19-state one (its planning takes about 2.3 us at 3
+    states, 70 us at wang2005's 19), and a thread pool costs about 0.5 ms: measured 22 Dec 2026 on
+    two shared cores, two threads against one, wang2005 at 16 / 32 / 64 / 256 frequencies
+    1.03 / 1.13 / 1.40 / 1.54x, the 3-state lumped mount 0.55x at 128 and 1.13x at 1024."""
     N = F.size
     observers = engine_for(model).observers
     planned = []  # (cases, plan, equilibrium deflection)
@@ -94,7 +94,7 @@ def harmonic_batch(model: MountModel, F, A, P, *, rtol: float, workers: int = 1)
         def plan(part, system=system, x_eq=x_eq):
             return part, plan_cases(system, x_eq, F[part], A[part], rtol=rtol, observers=observers)
 
-        weight = (2.0 + 0.01 * system.n ** 3) / 70.6  # a frequency's planning, in 19-state frequencies
+        weight = (2.0 + 0.01 * system.n ** 3) / (2.0 + 0.01 * 19 ** 3)  # a frequency's planning, in 19-state ones
         chunks = min(workers, int(np.unique(F[idx]).size * weight / _FREQUENCIES_PER_THREAD)) if workers > 1 else 1
         parts = [c for c in np.array_split(idx, max(1, chunks)) if c.size]
         if len(parts) == 1:
