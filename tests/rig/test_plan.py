@@ -118,3 +118,39 @@ def test_settle_time_constant_skips_the_conserved_pole_and_refuses_unstable_ones
     assert slow == pytest.approx(0.5) and fast == pytest.approx(1e-3)
     with pytest.raises(ValueError, match="unstable"):
         settle_time_constant(np.array([-1.0, 0.5]))
+
+
+def test_the_balancing_is_powers_of_two_that_make_the_period_systems_well_conditioned(wang_system):
+    """The scaling the planning's LU solves use: exact (powers of two), and it turns the RK4 orbit's
+    system e^{jwh} I - R of wang2005 (condition ~1e17 raw: entries from 1e-7 to 1e10) into one of
+    condition below 1e6 (numpy's condition number, independent of the balancing code)."""
+    from hdm_mj.rig import planning_kernels
+
+    A = wang_system.A
+    d = planning_kernels.balance_scaling(np.ascontiguousarray(A))
+    np.testing.assert_array_equal(np.exp2(np.round(np.log2(d))), d)
+    f, n = 3.0, 2906
+    Z, R = wang_system.harmonic(np.array([2 * np.pi * f])).rk4_orbit_and_step_map(np.array([1.0 / (f * n)]))
+    S = np.exp(2j * np.pi / n) * np.eye(A.shape[0]) - R[0]
+    assert np.linalg.cond(S) > 1e15
+    assert np.linalg.cond(S * d[None, :] / d[:, None]) < 1e6
+
+
+def test_undriven_states_have_exactly_zero_amplitude(wang, wang_system):
+    """wang2005's free air ('gas.q') is neutral at rest: no input or other state moves it, so its
+    harmonic amplitude is exactly 0 (not the LU solve's rounding) and its scale D is 1."""
+    from hdm_mj.rig import planning_kernels
+
+    s = wang_system
+    driven = planning_kernels.driven_states(np.ascontiguousarray(s.A), s.b_x, s.b_v)
+    names = wang.compiled.state_names
+    assert [names[i] for i in np.flatnonzero(~driven)] == ["gas.q"]
+    drive = s.harmonic(2 * np.pi * np.array([1.0, 30.0]))
+    Z, _ = drive.exact()
+    Zr, _ = drive.rk4_orbit_and_step_map(np.array([1 / 400.0, 1 / 1200.0]))
+    assert np.all(Z[:, ~driven] == 0) and np.all(Zr[:, ~driven] == 0)
+    assert np.all(Z[:, driven] != 0)
+    # a chain written here: x drives state 0, 0 drives 2, nothing drives 1
+    A = np.array([[-1.0, 0.0, 0.0], [0.0, -2.0, 0.0], [3.0, 0.0, -4.0]])
+    np.testing.assert_array_equal(planning_kernels.driven_states(A, np.array([1.0, 0, 0]), np.zeros(3)),
+                                  [True, False, True])
