@@ -24,6 +24,7 @@ import math
 import numpy as np
 
 from ..errors import ParameterError
+from . import planning_kernels
 from .planning_kernels import kernels
 
 __all__ = ["DrivenLinearSystem", "HarmonicDrive", "matrix_powers", "rk4_amplification", "settle_time_constant",
@@ -102,13 +103,12 @@ class DrivenLinearSystem:
         (A, its balancing d, the driven states, b_x, b_v, c, d_x, d_v, the moving poles fastest
         first, the slowest time constant), computed once."""
         A, b_x, b_v, c = (np.ascontiguousarray(v, float) for v in (self.A, self.b_x, self.b_v, self.c))
-        from . import planning_kernels as k  # (its two functions used here are never compiled)
-
         p = self._poles
         p = p[np.abs(p) > CONSERVED_POLE_RATIO * np.abs(p).max()] if p.size else p
         p = np.ascontiguousarray(p[np.argsort(-np.abs(p), kind="stable")], complex)
-        return (A, k.balance_scaling(A), k.driven_states(A, b_x, b_v), b_x, b_v, c, float(self.d_x),
-                float(self.d_v), p, float(self._settle[0]))
+        # (balance_scaling and driven_states are never compiled: see planning_kernels)
+        return (A, planning_kernels.balance_scaling(A), planning_kernels.driven_states(A, b_x, b_v), b_x, b_v, c,
+                float(self.d_x), float(self.d_v), p, float(self._settle[0]))
 
     def held_state(self) -> np.ndarray:
         """The state per unit deflection held constant: the moving modes settled (A z = -b_x on
@@ -175,10 +175,9 @@ class HarmonicDrive:
     def output(self, Z: np.ndarray, *, first: int | None = None) -> np.ndarray:
         """y = c z + d_x + s d_v for state amplitudes Z (W, n), one dot product per case (of the
         ``first`` cases only, given)."""
-        sy = self.system
         m = Z.shape[0] if first is None else first
-        return kernels(m).outputs(sy._planning[5], np.ascontiguousarray(Z[:m], complex), sy._planning[6],
-                                  self.omega[:m], sy._planning[7])
+        c, d_x, d_v = self.system._planning[5:8]
+        return kernels(m).outputs(c, np.ascontiguousarray(Z[:m], complex), d_x, self.omega[:m], d_v)
 
     def exact(self) -> tuple[np.ndarray, np.ndarray]:
         """Exact harmonic response: state amplitudes (W, n) and output (W,)."""
