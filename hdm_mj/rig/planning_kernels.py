@@ -528,8 +528,9 @@ COMPILED = ("_matmul", "_amplification_exceeds", "_stable_count", "stable_steps"
 
 
 #: up to this many items (frequencies, cases) a process without numba loaded computes them
-#: uncompiled (``hdm-mj static`` plans one frequency on the ahead-of-time engine, and importing
-#: numba would cost it half a second)
+#: uncompiled (``hdm-mj static`` plans one frequency on the ahead-of-time engine: measured 22 Dec
+#: 2026, wang2005's plan_steps 25 ms and one case of plan_cases 0.1 s uncompiled, against 0.3 s
+#: to import numba and load the compiled kernels from its cache, 15 s to compile them)
 UNCOMPILED_ITEMS = 4
 
 
