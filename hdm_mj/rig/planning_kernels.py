@@ -122,9 +122,10 @@ def _solve_balanced(S, x, d):
     the system's A (exact scalings: only the pivots change, chosen on entries of like size)."""
     n = S.shape[0]
     for i in range(n):
+        r = 1.0 / d[i]  # exact: a power of two
         for j in range(n):
-            S[i, j] *= d[j] / d[i]
-        x[i] /= d[i]
+            S[i, j] *= d[j] * r
+        x[i] *= r
     _solve_complex(S, x)
     for i in range(n):
         x[i] *= d[i]
@@ -196,8 +197,9 @@ def _inverse(T, out, perm, col, d):
     n = T.shape[0]
     for i in range(n):
         perm[i] = i
+        r = 1.0 / d[i]  # exact: a power of two
         for j in range(n):
-            T[i, j] *= d[j] / d[i]
+            T[i, j] *= d[j] * r
     for k in range(n):
         p = k
         best = abs(T[k, k])
@@ -215,19 +217,31 @@ def _inverse(T, out, perm, col, d):
             if m != 0:
                 for j in range(k + 1, n):
                     T[i, j] -= m * T[k, j]
-    for c in range(n):
-        for i in range(n):  # the permuted unit column, forward then back substituted
-            s = 1.0 if perm[i] == c else 0.0
-            for j in range(i):
-                s -= T[i, j] * col[j]
-            col[i] = s
-        for i in range(n - 1, -1, -1):
-            s = col[i]
-            for j in range(i + 1, n):
-                s -= T[i, j] * col[j]
-            col[i] = s / T[i, i]
-        for i in range(n):
-            out[i, c] = col[i] * d[i] / d[c]
+    # all columns at once, row by row (the inner loops run along rows: they vectorise): the
+    # permuted identity, forward through L, back through U, then unscaled
+    for i in range(n):
+        for j in range(n):
+            out[i, j] = 0.0
+        out[i, perm[i]] = 1.0
+        col[i] = 1.0 / d[i]
+    for k in range(n):
+        for i in range(k + 1, n):
+            m = T[i, k]
+            if m != 0:
+                for j in range(n):
+                    out[i, j] -= m * out[k, j]
+    for i in range(n - 1, -1, -1):
+        for q in range(i + 1, n):
+            u = T[i, q]
+            if u != 0:
+                for j in range(n):
+                    out[i, j] -= u * out[q, j]
+        u = T[i, i]
+        for j in range(n):
+            out[i, j] /= u
+    for i in range(n):
+        for j in range(n):
+            out[i, j] *= d[i] * col[j]
 
 
 def _exact(A, d, driven, b, omega, S, Z):
