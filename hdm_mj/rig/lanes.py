@@ -26,6 +26,7 @@ import numpy as np
 
 __all__ = ["SETTLED", "UNSETTLED", "UNRESOLVED", "DIVERGED", "STATUS_NAMES", "SETTLE_SHARE", "RESOLUTION_SHARE",
            "RICHARDSON_DIVISOR", "MAX_REFINEMENTS", "CONTRACTION_FLOOR", "RESIDUAL_GROWTH", "PHASE_RESYNC",
+           "SLOW_LEVEL_WINDOWS", "CONFIRM_WINDOWS",
            "MONITOR_KINDS", "compile_lanes"]
 
 # What settled and resolved mean. The constants live here, beside the code that compiles them in:
@@ -52,6 +53,18 @@ CONTRACTION_FLOOR = 0.5
 RESIDUAL_GROWTH = 10.0
 #: steps between exact phase evaluations; the phase is rotated in between (a few ulp of drift)
 PHASE_RESYNC = 16
+#: a case that has needed more windows than this at any level to settle, or spent a level's budget
+#: unsettled, must confirm its orbit before it is reported settled: CONFIRM_WINDOWS windows without
+#: quasi-Newton steps, each within the settling share of the K* it met the tolerance with. The
+#: quasi-Newton steps converge to unstable periodic orbits as well as to stable ones, and the mount
+#: never keeps an unstable one: the free decoupler at 1 mm from 62 to 89 Hz (its plate rattling in
+#: the cage, a motion that does not repeat) "settled" on such orbits after 74-328 windows, and
+#: plain RK4 from there left them by 3-6e-3 in K* within 20 periods (at 88.9 Hz by 9e-6, 8e-4 and
+#: 1e-3 after 1, 4 and 7 periods; there a 1e-12 perturbation of the start moved the reported K* by
+#: 8e-5). A case that settles in a few windows per level (every case of the default and lumped
+#: mounts' bench sweeps) is contracting onto its orbit and is not asked to.
+SLOW_LEVEL_WINDOWS = 16
+CONFIRM_WINDOWS = 8
 
 
 #: statistics of one output over each window (the engine keeps a case's last: the window whose K
@@ -60,11 +73,11 @@ MON_MIN, MON_SHARE_ABOVE, MON_SHARE_AT_OR_BELOW = range(3)
 MONITOR_KINDS = {"min": MON_MIN, "share_above": MON_SHARE_ABOVE, "share_at_or_below": MON_SHARE_AT_OR_BELOW}
 
 # rows of the per-lane float array lf
-T, DT, CO, SI, CS, SS, CH, SH, D0, X, WX, P, AR, AI, KR, KI, KLR, KLI, DPREV, RPREV = range(20)
-NLF = 20
+T, DT, CO, SI, CS, SS, CH, SH, D0, X, WX, P, AR, AI, KR, KI, KLR, KLI, DPREV, RPREV, KCR, KCI, CDEV, CEST = range(24)
+NLF = 24
 # rows of the per-lane integer array li
-CASE, N, KW, WIN, LEVEL, WINDOWS, STEPS, HASPREV, HASLEVEL, ENDED = range(10)
-NLI = 10
+CASE, N, KW, WIN, LEVEL, WINDOWS, STEPS, HASPREV, HASLEVEL, ENDED, SLOW, CONFIRM = range(12)
+NLI = 12
 
 # columns of the packed per-case inputs (fcase, icase) and outputs (fout, iout)
 C_D0, C_X, C_W, C_P, C_RTOL, C_DECAY = range(6)
@@ -103,7 +116,7 @@ def load(l, c, x0, fcase, icase, H0, x, xb, lf, li, H):
     lf[D0, l], lf[X, l], lf[P, l] = fcase[c, C_D0], fcase[c, C_X], fcase[c, C_P]
     lf[WX, l] = fcase[c, C_X] * fcase[c, C_W]
     lf[T, l] = 0.0
-    li[WINDOWS, l], li[STEPS, l], li[LEVEL, l], li[HASLEVEL, l] = 0, 0, 0, 0
+    li[WINDOWS, l], li[STEPS, l], li[LEVEL, l], li[HASLEVEL, l], li[SLOW, l] = 0, 0, 0, 0, 0
     start_level(l, icase[c, C_N0], fcase[c, C_W], x, xb, lf, li)
 
 
@@ -112,7 +125,7 @@ def start_level(l, n, w, x, xb, lf, li):
     li[N, l] = n
     lf[DT, l] = 2.0 * math.pi / (w * n)
     lf[CH, l], lf[SH, l] = math.cos(math.pi / n), math.sin(math.pi / n)
-    li[WIN, l], li[HASPREV, l] = 0, 0
+    li[WIN, l], li[HASPREV, l], li[CONFIRM, l] = 0, 0, 0
     lf[DPREV, l] = 0.0
     next_window(l, x, xb, lf, li)
 
@@ -169,10 +182,27 @@ def window_end(l, x0, fcase, icase, D, x, xb, zp, Fp, lf, li, H, work, fout, iou
             bound = change * q / (1.0 - q)
         lf[DPREV, l] = change
     lf[KR, l], lf[KI, l] = Kr, Ki
-    if w + 1 >= icase[c, C_WMIN] and bound <= SETTLE_SHARE * rtol:
+    met = w + 1 >= icase[c, C_WMIN] and bound <= SETTLE_SHARE * rtol
+    if li[CONFIRM, l] > 0:
+        dev = math.hypot(Kr - lf[KCR, l], Ki - lf[KCI, l]) / math.hypot(lf[KCR, l], lf[KCI, l])
+        lf[CDEV, l] = max(lf[CDEV, l], dev)
+        if not dev <= SETTLE_SHARE * rtol:  # the mount does not keep that orbit: settle on
+            li[CONFIRM, l] = 0
+            met = False
+        elif li[CONFIRM, l] < CONFIRM_WINDOWS:
+            return confirm_window(l, w, x, xb, lf, li)
+        else:  # kept: the K* it was met with, its settling error at least the deviations seen
+            lf[KR, l], lf[KI, l] = lf[KCR, l], lf[KCI, l]
+            return finish(l, SETTLED, change, max(bound, lf[CDEV, l]), lf[CEST, l], x, lf, li, fout, iout, x_out)
+    if met:
+        if w + 1 > SLOW_LEVEL_WINDOWS:
+            li[SLOW, l] = 1
         if li[HASLEVEL, l] == 1:
             est = math.hypot(Kr - lf[KLR, l], Ki - lf[KLI, l]) / math.hypot(Kr, Ki) / RICHARDSON_DIVISOR
             if est <= RESOLUTION_SHARE * rtol:
+                if li[SLOW, l] == 1:
+                    lf[KCR, l], lf[KCI, l], lf[CDEV, l], lf[CEST, l] = Kr, Ki, 0.0, est
+                    return confirm_window(l, w, x, xb, lf, li)
                 return finish(l, SETTLED, change, bound, est, x, lf, li, fout, iout, x_out)
             if not refinable:
                 return finish(l, UNRESOLVED, change, bound, est, x, lf, li, fout, iout, x_out)
@@ -187,11 +217,22 @@ def window_end(l, x0, fcase, icase, D, x, xb, zp, Fp, lf, li, H, work, fout, iou
         # a level that spends its budget unsettled is taken as under-resolved and refined from
         # where it is: a stiff contact stepped over too coarsely (the free decoupler's plate
         # meeting its cage, which the linearisation at rest does not see) makes RK4's orbit
-        # wander from period to period by 1e-3 in K, where half the step settles at once
+        # wander from period to period by 1e-3 in K, where half the step settles at once; the
+        # case must then confirm the orbit it settles on (SLOW_LEVEL_WINDOWS)
         li[LEVEL, l] += 1
+        li[SLOW, l] = 1
         start_level(l, 2 * n, fcase[c, C_W], x, xb, lf, li)
         return False
     newton_step(l, c, D, x, xb, zp, Fp, lf, li, H, work)
+    li[WIN, l] = w + 1
+    next_window(l, x, xb, lf, li)
+    return False
+
+
+def confirm_window(l, w, x, xb, lf, li):
+    """One more window of lane l from where it is, without a quasi-Newton step (see
+    :data:`SLOW_LEVEL_WINDOWS`); returns False (the case goes on)."""
+    li[CONFIRM, l] += 1
     li[WIN, l] = w + 1
     next_window(l, x, xb, lf, li)
     return False
@@ -270,8 +311,8 @@ def finish(l, status, change, bound, est, x, lf, li, fout, iout, x_out):
     return True
 
 
-COMPILED = ("new_lanes", "narrow", "load", "start_level", "next_window", "window_end", "record_window_end",
-             "newton_step", "finish")
+COMPILED = ("new_lanes", "narrow", "load", "start_level", "next_window", "window_end", "confirm_window",
+            "record_window_end", "newton_step", "finish")
 
 
 def compile_lanes() -> None:

@@ -151,3 +151,32 @@ def test_a_level_that_spends_its_budget_is_refined_and_settles_to_the_plainly_in
     K_ref = complex_stiffness(t, ys[-n:, free.compiled.output_names.index("top.e")],
                               batch.d0[0] + amp * (1 - np.cos(2 * np.pi * f * t)), f)
     assert abs(r.K[0] - K_ref) / abs(K_ref) <= 0.25e-5
+
+
+def test_a_case_whose_orbit_wandered_is_settled_only_on_an_orbit_the_mount_keeps():
+    """The free decoupler at 1 mm: at 88.86 Hz its plate rattles in the cage and the motion does not
+    repeat; the quasi-Newton steps still converge, to an unstable periodic orbit, and without the
+    confirmation windows (lanes.SLOW_LEVEL_WINDOWS, CONFIRM_WINDOWS) the engine called it settled
+    after 328 windows (plain RK4 from its end state left its K* by 6e-3 within 20 periods). At
+    7.44 Hz the orbit, after wandering at the coarse levels, is stable. Independent of the
+    engine's estimates: a case called settled must keep its K* under plain integration at its
+    final step from its end state (20 periods within the tolerance), and the stable one must be
+    called settled."""
+    from hdm_mj.mount import load_model
+    from hdm_mj.rig.harmonics import complex_stiffness
+
+    free = load_model("wang2005_free_decoupler")
+    force = free.compiled.output_names.index("top.e")
+    F = np.geomspace(1, 100, 40)[[17, 38]]  # 7.44 and 88.86 Hz
+    batch = harmonic_batch(free, F, np.array([1e-3, 1e-3]), np.array([800.0, 800.0]), rtol=1e-5)
+    eng = engine_for(free)
+    r = eng.run(batch)
+    assert r.status[0] == SETTLED
+    for c in np.flatnonzero(r.status == SETTLED):
+        n, f = int(r.steps_per_period[c]), F[c]
+        ys, _, _ = eng.record(r.x_end[c], d0=batch.d0[c], amp=1e-3, omega=batch.omega[c], preload=800.0,
+                              steps_per_period=n, periods=20)
+        t = np.arange(n) / (f * n)
+        x = batch.d0[c] + 1e-3 * (1 - np.cos(2 * np.pi * f * t))
+        K = np.array([complex_stiffness(t, ys[k * n:(k + 1) * n, force], x, f) for k in range(20)])
+        assert np.max(np.abs(K - r.K[c])) / abs(r.K[c]) <= 1e-5, f"{f:.2f} Hz"
