@@ -25,6 +25,11 @@ the exact first-harmonic DFT bin of the sampled period (the deflection's sum is 
   whose estimate is above its share of the tolerance is refined again; one that diverged at a
   step is restarted at half the step.
 
+A case that needed many windows at some level (or spent a level's budget) must then keep its orbit
+for a few windows without settling steps before it is reported settled: the quasi-Newton steps
+also converge to unstable periodic orbits, which the mount itself leaves
+(:data:`hdm_mj.rig.lanes.SLOW_LEVEL_WINDOWS`).
+
 A level that spends its window budget unsettled is refined from where it stands (a stiff contact
 stepped over too coarsely makes RK4's orbit wander from period to period; see
 :func:`hdm_mj.rig.lanes.window_end`). A case ends settled (its K is reported with both
