@@ -53,6 +53,23 @@ def test_sweep_writes_the_documented_csv_and_figures(tmp_path, capsys, lumped_pa
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]  # no temporary leftovers
 
 
+def test_the_sweep_meets_the_rtol_it_is_given_and_defaults_to_1e_5(tmp_path, lumped_path):
+    """--rtol reaches the engine: each case's estimated error is below the given tolerance, and a
+    tighter one takes finer steps (K* moves, within the looser tolerance)."""
+    def run(folder, *rtol):
+        assert main(["sweep", lumped_path, "--freq", "3:40:3", "--amp", "1", "--preload", "800", "--out",
+                     str(folder), "--no-progress", *rtol]) == 0
+        with open(folder / "sweep.csv") as fh:
+            return np.array(list(csv.reader(fh))[1:], float)
+
+    loose, tight = run(tmp_path / "default"), run(tmp_path / "tight", "--rtol", "1e-9")
+    assert set(loose[:, 7]) == set(tight[:, 7]) == {1.0}
+    assert np.all(loose[:, 8] <= 1e-5) and np.all(tight[:, 8] <= 1e-9)
+    assert loose[:, 8].max() > 1e-9  # the default is looser than the tight run: 1e-5 was taken
+    assert not np.array_equal(loose[:, 3], tight[:, 3])
+    np.testing.assert_allclose(loose[:, 3], tight[:, 3], rtol=1e-5)
+
+
 def test_linear_method_and_static_and_harmonic(tmp_path, capsys, lumped_path):
     assert main(["sweep", lumped_path, "--freq", "10", "--amp", "1", "--method", "linear"]) == 0
     assert "method linear" in capsys.readouterr().out
