@@ -22,8 +22,10 @@ complete one into place.
 Where an extension cannot be built (no C compiler, a numba without ``pycc``: pycc is pending
 deprecation in numba), the failure is recorded beside the key (``<name>.failed``, with the
 reason) so that later runs do not try again, and callers use their JIT path: the results are the
-same, only the start is slower (``hdm-mj cache clear`` forgets the failure). No warning: nothing
-is wrong with the results. ``HDM_MJ_AOT=off`` turns the ahead-of-time path off.
+same, only the start is slower (``hdm-mj cache clear`` forgets the failure). A failure of the
+machine's state rather than of its tools (an ``OSError``: a full disk, a permission, a folder
+removed under the build) is not recorded: it may pass, and the next run tries again. No warning:
+nothing is wrong with the results. ``HDM_MJ_AOT=off`` turns the ahead-of-time path off.
 
 Threads: an extension's functions hold the GIL while they run (pycc has no ``nogil``), so two
 threads calling them run one after the other: correct, but without parallel speed-up. Callers use
@@ -170,6 +172,9 @@ def build_extension(key: str, exports: Mapping[str, tuple[Callable, str]]) -> ty
         built = _compile(name, exports, build)
         cache.write_atomically(digest, (_digest(built) + "\n").encode("ascii"))
         os.replace(built, so)
+    except OSError as exc:  # the disk or the folder, not the tools: may pass, so not remembered
+        log.debug("ahead-of-time extension %s not built this time: %s", name, exc)
+        return None
     except Exception as exc:  # no compiler, no pycc, a failed link: the JIT path serves
         reason = f"{type(exc).__name__}: {exc}".strip()
         log.debug("ahead-of-time extension %s not built: %s", name, reason)

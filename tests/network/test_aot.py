@@ -151,6 +151,32 @@ def test_without_a_c_compiler_no_extension_no_warning_and_the_failure_is_remembe
     assert aot.build_failure(key) is None
 
 
+def test_a_full_disk_is_not_remembered_and_the_next_run_builds(tmp_path, monkeypatch):
+    """A build that failed on the machine's state (here ENOSPC while writing) leaves no recorded
+    failure and nothing half-written; the next call builds and imports the extension."""
+    import errno
+
+    monkeypatch.setenv(CACHE_ENV, str(tmp_path))
+    monkeypatch.delenv(aot.AOT_ENV, raising=False)
+    key = _key(tmp_path)
+    exports = {"weighted_sum": (weighted_sum.py_func, SIGNATURE)}
+    real_compile = aot._compile
+
+    def disk_full(*args):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(aot, "_compile", disk_full)
+    assert aot.build_extension(key, exports) is None
+    assert aot.build_failure(key) is None
+    name, so, digest, failed = aot._paths(key)
+    assert list(so.parent.iterdir()) == []  # the build folder is gone, nothing half-written
+    monkeypatch.setattr(aot, "_compile", real_compile)
+    ext = aot.build_extension(key, exports)
+    if ext is None:
+        pytest.skip(f"no ahead-of-time extension can be built here: {aot.build_failure(key)}")
+    assert ext.weighted_sum(np.array([1.0, 2.0, 3.0]), 0.5) == weighted_sum(np.array([1.0, 2.0, 3.0]), 0.5)
+
+
 @pytest.mark.parametrize("setting", ["off", "0"])
 def test_the_switch_and_the_cache_turn_it_off(tmp_path, monkeypatch, setting):
     monkeypatch.setenv(CACHE_ENV, str(tmp_path))
