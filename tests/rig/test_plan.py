@@ -84,6 +84,26 @@ def test_rk4_response_tends_to_the_exact_response_at_fourth_order(lumped_system)
     assert errs[1] / errs[2] == pytest.approx(16, rel=0.05)
 
 
+@pytest.mark.parametrize("which", ["lumped", "wang2005"])
+def test_rk4_period_map_is_the_rk4_polynomial_of_h_a_to_the_steps_per_period(which, lumped_system, wang_system):
+    """Reference: R(hA) = I + hA + (hA)^2/2 + (hA)^3/6 + (hA)^4/24 raised to n by numpy's
+    matrix_power (the planner's compiled products and its balancing are not used)."""
+    s = lumped_system if which == "lumped" else wang_system
+    f = np.array([2.0, 17.0, 90.0])
+    n = np.array([600, 160, 48])
+    h = 1.0 / (f * n)
+    M = s.rk4_period_map(2 * np.pi * f, h, n)
+    assert M.shape == (3, s.A.shape[0], s.A.shape[0])
+    eye = np.eye(s.A.shape[0])
+    for k in range(3):
+        hA = h[k] * s.A
+        R = eye + hA @ (eye + hA @ (eye / 2 + hA @ (eye / 6 + hA / 24)))
+        expected = np.linalg.matrix_power(R, int(n[k]))
+        # a mount's states span 1e-7 to 1e10 in scale: each entry against its row's and column's size
+        size = np.sqrt(np.abs(expected).max(1, keepdims=True) * np.abs(expected).max(0, keepdims=True))
+        assert np.all(np.abs(M[k] - expected) <= 1e-11 * size)
+
+
 def test_plan_meets_its_linear_target_with_a_stable_step(wang_system):
     f = np.geomspace(0.5, 200, 30)
     rtol = 1e-6
