@@ -7,7 +7,9 @@ own inputs alone: a case planned alone, in any batch or on any thread gets the s
 product or sum ever runs over the case axis, and nothing is evaluated with fast-math).
 
 Complex arithmetic is written as numpy rounds it where that is cheap (z / 3 as z times the
-rounded 1/3, the drive's complex products with a zero imaginary part left out exactly); the
+rounded 1/3, the drive's complex products with a zero imaginary part left out exactly), and
+where numba and numpy round apart it is written out in real arithmetic (complex division by
+Smith's algorithm, |R| compared squared instead of through math.hypot); the
 matrix products sum in their own order, and the LU solves (partial pivoting on |re| + |im|, as
 LAPACK chooses) run on the system balanced by powers of two, where numpy's ran on the raw one and
 lost up to 1e-9 of K on wang2005: the plans differ from the numpy planner's by that planner's
@@ -16,8 +18,10 @@ rounding, and where its error search took another path on it (tests/rig/test_pla
 The functions are plain Python until :func:`compile_planning` replaces each by its numba
 compilation (cached on disk, GIL released), so importing the rig does not import numba; a process
 that plans a few frequencies without numba (``hdm-mj static`` on the ahead-of-time engine) runs
-them as they are, with the same IEEE arithmetic (there a division by zero or an overflow raises
-instead of giving inf or NaN: the callers report either as a plan that is not finite).
+them as they are, with the same IEEE operations in the same order, so the same bits (checked in
+a process that never loads numba: tests/rig/test_plan_bits.py; there a division by zero or an
+overflow may raise instead of giving inf or NaN: the callers report either as a plan that is
+not finite).
 :func:`balance_scaling` and :func:`driven_states` run once per linearisation and are never
 compiled (their compilation would cost more than it saves).
 """
@@ -60,7 +64,8 @@ def _amplification_exceeds(zr, zi):
     ar, ai = zr * 0.5, zi * 0.5
     ur, ui = 1.0 + (ar * ur - ai * ui), ar * ui + ai * ur
     ur, ui = 1.0 + (zr * ur - zi * ui), zr * ui + zi * ur
-    return math.hypot(ur, ui) > math.exp(0.5 * zr)
+    # squared: math.hypot is CPython's own uncompiled and libm's compiled, and they round apart
+    return ur * ur + ui * ui > math.exp(zr)
 
 
 def _stable_count(f, poles, tried):
@@ -89,6 +94,21 @@ def stable_steps(freq, poles, tried):
     return out
 
 
+def _divide(a, b):
+    """a / b for complex a, b by Smith's algorithm in real arithmetic: numba (CPython's algorithm)
+    and numpy (which the uncompiled functions' array elements use) round complex division
+    differently, so it is written out to give one result in both (and inf or NaN, not an
+    exception, for b = 0 compiled)."""
+    br, bi = b.real, b.imag
+    if abs(br) >= abs(bi):
+        r = bi / br
+        den = br + bi * r
+        return complex((a.real + a.imag * r) / den, (a.imag - a.real * r) / den)
+    r = br / bi
+    den = bi + br * r
+    return complex((a.real * r + a.imag) / den, (a.imag * r - a.real) / den)
+
+
 def _solve_complex(S, x):
     """x <- S^-1 x by LU with partial pivoting (S is overwritten)."""
     n = S.shape[0]
@@ -103,7 +123,7 @@ def _solve_complex(S, x):
             for j in range(n):
                 S[k, j], S[p, j] = S[p, j], S[k, j]
             x[k], x[p] = x[p], x[k]
-        inv = 1.0 / S[k, k]
+        inv = _divide(1.0 + 0.0j, S[k, k])
         for i in range(k + 1, n):
             m = S[i, k] * inv
             if m != 0:
@@ -114,7 +134,7 @@ def _solve_complex(S, x):
         s = x[i]
         for j in range(i + 1, n):
             s -= S[i, j] * x[j]
-        x[i] = s / S[i, i]
+        x[i] = _divide(s, S[i, i])
 
 
 def _solve_balanced(S, x, d):
@@ -534,7 +554,7 @@ def plan_cases_kernel(freq, amp, A, d, driven, b_x, b_v, c, d_x, d_v, poles, slo
     return dt, n0, wmax, err, decay, x0, H0, D, bad
 
 
-COMPILED = ("_matmul", "_amplification_exceeds", "_stable_count", "stable_steps", "_solve_complex",
+COMPILED = ("_matmul", "_amplification_exceeds", "_stable_count", "stable_steps", "_divide", "_solve_complex",
             "_solve_balanced", "_inverse", "_exact", "_output", "outputs",
             "_rk4_orbit", "_drive", "rk4_orbits", "exact_responses", "_power", "matrix_powers", "_start",
             "periodic_starts", "_frequency_plan", "_windows", "plan_frequencies",
@@ -550,7 +570,7 @@ UNCOMPILED_ITEMS = 4
 
 def kernels(items: int):
     """This module, compiled unless ``items`` are few and numba is not loaded yet (the same
-    arithmetic either way)."""
+    bits either way: see the module docstring)."""
     if items > UNCOMPILED_ITEMS or "numba" in sys.modules:
         compile_planning()
     return sys.modules[__name__]

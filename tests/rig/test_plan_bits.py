@@ -18,6 +18,13 @@ sets (measured, stated per field), and the exact reference decides where they di
 exact: a case planned alone equals it planned in any batch, shuffled, chunked, on any thread.
 """
 
+import contextlib
+import os
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -31,6 +38,7 @@ from hdm_mj.rig.plan import plan_cases, plan_steps
 from . import plan_exact, plan_frozen
 
 STEP_FIELDS = plan_frozen.FIELDS[:6]
+REPO = Path(__file__).resolve().parents[2]
 
 #: bounds on |compiled - frozen| / (the field's largest magnitude in the case), cases with equal
 #: step counts: the frozen planner's rounding (measured 22 Dec 2026 up to lumped 1.2e-8 in H0;
@@ -197,15 +205,60 @@ def test_a_case_planned_alone_equals_it_planned_in_any_batch(request, mount):
         _assert_same(plan(chunk), pick(wide, chunk), f"{model.name} chunk of {chunk.size}")
 
 
-def test_the_uncompiled_kernels_give_the_compiled_bits(wang):
-    """A process without numba (``hdm-mj static`` on the ahead-of-time engine) plans a few
-    frequencies with the kernels as plain Python: the same IEEE arithmetic, the same bits."""
-    system = operating_point(wang, 0.0)[1]
+UNCOMPILED_PLANS = textwrap.dedent("""
+    import sys
+    import numpy as np
+    from hdm_mj.mount import load_model
+    from hdm_mj.rig import plan
+    from hdm_mj.rig.harmonic import operating_point
+
+    out = {}
+    for name in sys.argv[2:]:
+        model = load_model(name)
+        for preload in (0.0, 800.0):
+            eq, system = operating_point(model, preload)
+            F, A = np.array([0.3, 3.0, 7.44, 80.0]), np.array([1e-3, 1e-4, 1e-3, 2.5e-3])
+            p = plan.plan_cases(system, model.initial_state(eq), F, A, rtol=1e-5)
+            s = plan.plan_steps(F, system, rtol=1e-6)
+            for key, value in (("case_linear_error", p.steps.linear_error), ("case_steps", p.steps.steps_per_period),
+                               ("x0", p.x0), ("newton", p.newton), ("scales", p.scales),
+                               ("linear_error", s.linear_error), ("steps", s.steps_per_period), ("dt", s.dt)):
+                out[f"{model.name}/{preload}/{key}"] = value
+    assert "numba" not in sys.modules, "numba was loaded: the kernels ran compiled"
+    np.savez(sys.argv[1], **out)
+""")
+
+
+def test_the_uncompiled_kernels_give_the_compiled_bits(tmp_path, lumped_path):
+    """A process without numba (``hdm-mj static`` on the ahead-of-time engine) plans up to four
+    frequencies with the kernels as plain Python on numpy scalars: numba and numpy round complex
+    division and hypot differently, so the kernels write them out in real arithmetic. Reference:
+    the same plans compiled in this process; the uncompiled ones come from a process that never
+    loads numba (asserted there), on all three mounts, with and without preload."""
+    names = [lumped_path, "wang2005", "wang2005_free_decoupler"]
+    env = dict(os.environ, PYTHONPATH=str(REPO))
+    out = subprocess.run([sys.executable, "-c", UNCOMPILED_PLANS, str(tmp_path / "plain.npz"), *names], cwd=REPO,
+                         env=env, capture_output=True, text=True, timeout=600)
+    assert out.returncode == 0, out.stderr[-3000:]
+    plain = np.load(tmp_path / "plain.npz")
     planning_kernels.compile_planning()
-    f = np.array([0.05, 3.0, 80.0])
-    args = (f, *system._planning, plan._TRIED, 32, plan._target(1e-5), plan.MAX_STEPS_PER_PERIOD, np.log(1e5), 2)
-    for a, b in zip(planning_kernels.plan_frequencies.py_func(*args), planning_kernels.plan_frequencies(*args)):
-        np.testing.assert_array_equal(a, b)
+    with _swapped_argv([str(tmp_path / "compiled.npz"), *names]):
+        exec(compile(UNCOMPILED_PLANS.replace('assert "numba" not in sys.modules', 'assert "numba" in sys.modules'),
+                     "compiled plans", "exec"), {"__name__": "compiled_plans"})
+    compiled = np.load(tmp_path / "compiled.npz")
+    assert sorted(plain.files) == sorted(compiled.files) and len(plain.files) == 3 * 2 * 8
+    differ = [k for k in plain.files if not np.array_equal(plain[k], compiled[k])]
+    assert not differ, f"uncompiled and compiled plans differ in {differ}"
+
+
+@contextlib.contextmanager
+def _swapped_argv(args):
+    saved = sys.argv
+    sys.argv = ["compiled plans", *args]
+    try:
+        yield
+    finally:
+        sys.argv = saved
 
 
 def test_plan_steps_options_keep_the_frozen_plan(wang):
