@@ -106,9 +106,12 @@ class DrivenLinearSystem:
         p = self._poles
         p = p[np.abs(p) > CONSERVED_POLE_RATIO * np.abs(p).max()] if p.size else p
         p = np.ascontiguousarray(p[np.argsort(-np.abs(p), kind="stable")], complex)
+        # the slowest decay for the planners' window budgets; computed here without refusing an
+        # unstable system (the responses exist there; plan_steps and plan_cases refuse it first)
+        slowest = 0.0 if not p.size else float(1.0 / (-p.real).min()) if np.all(p.real < 0) else math.nan
         # (balance_scaling and driven_states are never compiled: see planning_kernels)
         return (A, planning_kernels.balance_scaling(A), planning_kernels.driven_states(A, b_x, b_v), b_x, b_v, c,
-                float(self.d_x), float(self.d_v), p, float(self._settle[0]))
+                float(self.d_x), float(self.d_v), p, slowest)
 
     def held_state(self) -> np.ndarray:
         """The state per unit deflection held constant: the moving modes settled (A z = -b_x on
@@ -156,8 +159,8 @@ class DrivenLinearSystem:
 class HarmonicDrive:
     """A :class:`DrivenLinearSystem` driven by x = e^{j w t} at the angular frequencies of a set of
     cases, its responses computed by :mod:`~hdm_mj.rig.planning_kernels` case by case, so a
-    case's results do not depend on the cases evaluated beside it or on their number: :meth:`take`
-    of a subset gives the same bits as the whole set. (The output y = c z is a dot product per
+    case's results do not depend on the cases evaluated beside it or on their number: a subset of
+    the frequencies gives the same bits as the whole set. (The output y = c z is a dot product per
     case for that reason: one matrix-vector product over all cases lets BLAS round a case
     differently with its place in the batch, as it did for the 19 states of wang2005.)
     """
@@ -168,16 +171,14 @@ class HarmonicDrive:
         self.system = system
         self.omega = np.ascontiguousarray(np.atleast_1d(np.asarray(omega, float)))
 
-    def take(self, index) -> HarmonicDrive:
-        """The drive of the cases ``index`` (an index array or mask)."""
-        return HarmonicDrive(self.system, self.omega[index])
-
-    def output(self, Z: np.ndarray, *, first: int | None = None) -> np.ndarray:
-        """y = c z + d_x + s d_v for state amplitudes Z (W, n), one dot product per case (of the
-        ``first`` cases only, given)."""
-        m = Z.shape[0] if first is None else first
+    def output(self, Z: np.ndarray) -> np.ndarray:
+        """y = c z + d_x + s d_v for state amplitudes Z (W, n) of this drive's W cases, one dot
+        product per case."""
+        Z = np.ascontiguousarray(Z, complex)
+        if Z.shape != (self.omega.size, self.system.n):  # the kernel does not check its indices
+            raise ValueError(f"HarmonicDrive.output: Z {Z.shape}, expected ({self.omega.size}, {self.system.n})")
         c, d_x, d_v = self.system._planning[5:8]
-        return kernels(m).outputs(c, np.ascontiguousarray(Z[:m], complex), d_x, self.omega[:m], d_v)
+        return kernels(Z.shape[0]).outputs(c, Z, d_x, self.omega, d_v)
 
     def exact(self) -> tuple[np.ndarray, np.ndarray]:
         """Exact harmonic response: state amplitudes (W, n) and output (W,)."""

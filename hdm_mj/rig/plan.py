@@ -106,6 +106,7 @@ def plan_steps(freq_hz, system: DrivenLinearSystem, *, rtol: float = DEFAULT_RTO
     """
     f = np.ascontiguousarray(np.atleast_1d(np.asarray(freq_hz, float)).ravel())
     target = _target(rtol)
+    system.settle_time_constants()  # refuses an unstable or undamped linearisation, naming its poles
     try:
         dt, n0, wmax, err, decay = kernels(f.size).plan_frequencies(
             f, *system._planning, _TRIED, int(min_steps_per_period), target, MAX_STEPS_PER_PERIOD,
@@ -182,12 +183,15 @@ def plan_cases(system: DrivenLinearSystem, x_eq: np.ndarray, freq_hz, amp_m, *, 
     if mask.shape != (system.n,) or x_eq.shape != (system.n,):  # the kernel does not check its indices
         raise ValueError(f"plan_cases: observers {mask.shape} and x_eq {x_eq.shape} must have the system's "
                          f"{system.n} states")
+    system.settle_time_constants()  # refuses an unstable or undamped linearisation, naming its poles
     try:
         dt, n0, wmax, err, decay, x0, H0, D, bad = kernels(f.size).plan_cases_kernel(
             f, X, *system._planning, _TRIED, target, MAX_STEPS_PER_PERIOD, math.log(1.0 / rtol), system._projector,
             system._held_state, x_eq, mask)
     except (ZeroDivisionError, OverflowError):  # uncompiled: Python raises where IEEE gives inf or NaN
-        bad = 0
+        raise ComputationError(f"plan_cases: the linear model's plan of one of the cases at {f} Hz, amplitudes {X} m "
+                               "is not finite (RK4 error, start or quasi-Newton start: a singular or overflowing "
+                               "linearisation)") from None
     if bad >= 0:
         raise ComputationError(f"plan_cases: the linear model's plan of the case at {f[bad]} Hz, amplitude {X[bad]} m "
                                "is not finite (RK4 error, start or quasi-Newton start: a singular or overflowing "
@@ -202,6 +206,8 @@ def periodic_start(system: DrivenLinearSystem, x_eq: np.ndarray, amp_m, freq_hz,
     t = 0 the deflection is d0, as at the equilibrium)."""
     X = np.atleast_1d(np.asarray(amp_m, float))
     f = np.broadcast_to(np.asarray(freq_hz, float), X.shape)
+    x_eq = np.ascontiguousarray(x_eq, float)
+    if x_eq.shape != (system.n,):  # the kernel does not check its indices
+        raise ValueError(f"periodic_start: x_eq {x_eq.shape} must have the system's {system.n} states")
     Z, _ = system.rk4_response(2 * np.pi * f, np.broadcast_to(np.asarray(dt, float), X.shape))
-    return kernels(X.size).periodic_starts(Z, np.ascontiguousarray(X), system._projector, system._held_state,
-                                            np.ascontiguousarray(x_eq, float))
+    return kernels(X.size).periodic_starts(Z, np.ascontiguousarray(X), system._projector, system._held_state, x_eq)

@@ -9,7 +9,7 @@ import pytest
 
 from hdm_mj.rig.lanes import RESOLUTION_SHARE, RICHARDSON_DIVISOR
 from hdm_mj.rig.linear import DrivenLinearSystem, rk4_amplification, settle_time_constant
-from hdm_mj.rig.plan import periodic_start, plan_steps
+from hdm_mj.rig.plan import periodic_start, plan_cases, plan_steps
 
 
 def test_conserved_projector_of_a_badly_scaled_jordan_block_at_zero():
@@ -174,3 +174,27 @@ def test_undriven_states_have_exactly_zero_amplitude(wang, wang_system):
     A = np.array([[-1.0, 0.0, 0.0], [0.0, -2.0, 0.0], [3.0, 0.0, -4.0]])
     np.testing.assert_array_equal(planning_kernels.driven_states(A, np.array([1.0, 0, 0]), np.zeros(3)),
                                   [True, False, True])
+
+
+def test_an_undamped_system_has_its_responses_but_no_plan():
+    """x'' + 100 x = drive (undamped, poles +-10j): the exact response at 1 rad/s is the closed
+    form 1 / (100 - w^2) on the position; planning it is refused naming the poles."""
+    from hdm_mj.units import ParameterError
+
+    s = DrivenLinearSystem(np.array([[0.0, 1.0], [-100.0, 0.0]]), np.array([0.0, 1.0]), np.zeros(2),
+                           np.array([1.0, 0.0]), 0.0, 0.0)
+    Z, Y = s.response(np.array([1.0]))
+    np.testing.assert_allclose(Y, [1.0 / 99.0], rtol=1e-14)
+    with pytest.raises(ParameterError, match="unstable or undamped poles"):
+        plan_steps([1.0], s)
+    with pytest.raises(ParameterError, match="unstable or undamped poles"):
+        plan_cases(s, np.zeros(2), np.array([1.0]), np.array([1e-3]))
+
+
+def test_state_shapes_are_checked_before_the_kernels_index_them(lumped_system):
+    """The compiled kernels do not check their indices: a wrong shape is refused, naming it."""
+    drive = lumped_system.harmonic(2 * np.pi * np.array([5.0, 10.0]))
+    with pytest.raises(ValueError, match=r"HarmonicDrive.output: Z \(1, 3\), expected \(2, 3\)"):
+        drive.output(np.zeros((1, 3), complex))
+    with pytest.raises(ValueError, match=r"periodic_start: x_eq \(2,\)"):
+        periodic_start(lumped_system, np.zeros(2), 1e-3, 5.0, 1e-3)
