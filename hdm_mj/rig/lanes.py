@@ -191,8 +191,8 @@ def window_end(l, x0, fcase, icase, D, x, xb, zp, Fp, lf, li, H, work, fout, iou
             met = False
         elif li[CONFIRM, l] < CONFIRM_WINDOWS:
             return confirm_window(l, w, x, xb, lf, li)
-        else:  # kept: the K* it was met with, its settling error at least the deviations seen
-            lf[KR, l], lf[KI, l] = lf[KCR, l], lf[KCI, l]
+        else:  # kept: the last window's K* (as its statistics and end state), its settling error at
+            # least the deviations seen from the K* it was met with
             return finish(l, SETTLED, change, max(bound, lf[CDEV, l]), lf[CEST, l], x, lf, li, fout, iout, x_out)
     if met:
         if w + 1 > SLOW_LEVEL_WINDOWS:

@@ -170,8 +170,11 @@ def test_a_case_whose_orbit_wandered_is_settled_only_on_an_orbit_the_mount_keeps
     F = np.geomspace(1, 100, 40)[[17, 38]]  # 7.44 and 88.86 Hz
     batch = harmonic_batch(free, F, np.array([1e-3, 1e-3]), np.array([800.0, 800.0]), rtol=1e-5)
     eng = engine_for(free)
-    r = eng.run(batch)
+    r = eng.run(batch, trace_windows=1000)
     assert r.status[0] == SETTLED
+    # K* is the last window's, the one its end state and window statistics come from
+    last = r.trace[0, r.windows[0] - 1]
+    assert r.windows[0] <= 1000 and r.K[0] == last
     for c in np.flatnonzero(r.status == SETTLED):
         n, f = int(r.steps_per_period[c]), F[c]
         ys, _, _ = eng.record(r.x_end[c], d0=batch.d0[c], amp=1e-3, omega=batch.omega[c], preload=800.0,
