@@ -23,9 +23,11 @@ Where an extension cannot be built (no C compiler, a numba without ``pycc``: pyc
 deprecation in numba), the failure is recorded beside the key (``<name>.failed``, with the
 reason) so that later runs do not try again, and callers use their JIT path: the results are the
 same, only the start is slower (``hdm-mj cache clear`` forgets the failure). A failure of the
-machine's state rather than of its tools (an ``OSError``: a full disk, a permission, a folder
-removed under the build) is not recorded: it may pass, and the next run tries again. No warning:
-nothing is wrong with the results. ``HDM_MJ_AOT=off`` turns the ahead-of-time path off.
+machine's state rather than of its tools is not recorded: it may pass, and the next run tries
+again. That is an ``OSError`` (a full disk, a permission, a folder removed under the build), or
+any failure while the cache's disk has less than :data:`MIN_FREE_BYTES` free (the compiler and
+numba's own compiler check report a full disk as their own errors). No warning: nothing is wrong
+with the results. ``HDM_MJ_AOT=off`` turns the ahead-of-time path off.
 
 Threads: an extension's functions hold the GIL while they run (pycc has no ``nogil``), so two
 threads calling them run one after the other: correct, but without parallel speed-up. Callers use
@@ -178,6 +180,8 @@ def build_extension(key: str, exports: Mapping[str, tuple[Callable, str]]) -> ty
     except Exception as exc:  # no compiler, no pycc, a failed link: the JIT path serves
         reason = f"{type(exc).__name__}: {exc}".strip()
         log.debug("ahead-of-time extension %s not built: %s", name, reason)
+        if _disk_nearly_full(so.parent):
+            return None
         try:
             cache.write_atomically(failed, (reason + "\n").encode("utf-8"))
         except OSError:
@@ -186,6 +190,18 @@ def build_extension(key: str, exports: Mapping[str, tuple[Callable, str]]) -> ty
     finally:
         shutil.rmtree(build, ignore_errors=True)
     return load_extension(key)
+
+
+#: below this much free space on the cache's disk a failed build is taken for the disk's (an
+#: extension and its build folder take about 5-20 MB; the compiler's temporaries more)
+MIN_FREE_BYTES = 256 * 2**20
+
+
+def _disk_nearly_full(folder: Path) -> bool:
+    try:
+        return shutil.disk_usage(folder).free < MIN_FREE_BYTES
+    except OSError:
+        return True
 
 
 def _compile(name: str, exports: Mapping[str, tuple[Callable, str]], build: Path) -> Path:

@@ -389,9 +389,9 @@ class _GroupRunner:
 
 
 def _signature(args) -> str | None:
-    """numba's signature of the arguments, ``(i8[::1], f8[:, ::1], ..., Tuple((...)))``, found
-    without numba (what ``numba.typeof`` gives for C-contiguous int64 and float64 arrays, ints,
-    floats and tuples of them); None for anything else (the JIT path takes it)."""
+    """numba's signature of the arguments, ``(i8[::1], f8[:, ::1], ..., f8, i8)``, found without
+    numba (what ``numba.typeof`` gives for C-contiguous int64 and float64 arrays, ints and
+    floats); None for anything else (the JIT path takes it)."""
     parts = [_type_of(a) for a in args]
     return None if None in parts else f"({', '.join(parts)})"
 
@@ -402,9 +402,6 @@ def _type_of(a) -> str | None:
         if code not in ("f8", "i8") or a.ndim == 0 or not a.flags.c_contiguous:
             return None
         return f"{code}[{', '.join([':'] * (a.ndim - 1) + ['::1'])}]"
-    if isinstance(a, tuple):
-        parts = [_type_of(v) for v in a]
-        return None if not a or None in parts else f"Tuple(({', '.join(parts)},))"
     if isinstance(a, (bool, np.bool_)):
         return None
     if isinstance(a, (int, np.integer)):

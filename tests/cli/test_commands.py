@@ -63,9 +63,10 @@ def test_the_sweep_meets_the_rtol_it_is_given_and_defaults_to_1e_5(tmp_path, lum
             return np.array(list(csv.reader(fh))[1:], float)
 
     loose, tight = run(tmp_path / "default"), run(tmp_path / "tight", "--rtol", "1e-9")
+    np.testing.assert_array_equal(run(tmp_path / "explicit", "--rtol", "1e-5"), loose)  # the default is 1e-5
     assert set(loose[:, 7]) == set(tight[:, 7]) == {1.0}
     assert np.all(loose[:, 8] <= 1e-5) and np.all(tight[:, 8] <= 1e-9)
-    assert loose[:, 8].max() > 1e-9  # the default is looser than the tight run: 1e-5 was taken
+    assert loose[:, 8].max() > 1e-9  # the tight tolerance asked for more than the default gave
     assert not np.array_equal(loose[:, 3], tight[:, 3])
     np.testing.assert_allclose(loose[:, 3], tight[:, 3], rtol=1e-5)
 

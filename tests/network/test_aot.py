@@ -177,6 +177,30 @@ def test_a_full_disk_is_not_remembered_and_the_next_run_builds(tmp_path, monkeyp
     assert ext.weighted_sum(np.array([1.0, 2.0, 3.0]), 0.5) == weighted_sum(np.array([1.0, 2.0, 3.0]), 0.5)
 
 
+def test_a_tool_failure_on_a_nearly_full_disk_is_not_remembered(tmp_path, monkeypatch):
+    """gcc or numba's compiler check failing because the disk is full raise their own errors
+    (not OSError): below MIN_FREE_BYTES free, such a failure is not recorded either; with room it is."""
+    import shutil
+    from collections import namedtuple
+
+    monkeypatch.setenv(CACHE_ENV, str(tmp_path))
+    monkeypatch.delenv(aot.AOT_ENV, raising=False)
+    exports = {"weighted_sum": (weighted_sum.py_func, SIGNATURE)}
+
+    def compiler_failed(*args):
+        raise RuntimeError("Attempted to compile AOT function without the compiler used by `numpy.distutils`")
+
+    monkeypatch.setattr(aot, "_compile", compiler_failed)
+    usage = namedtuple("usage", "total used free")
+    monkeypatch.setattr(shutil, "disk_usage", lambda path: usage(10**9, 10**9 - 2**20, 2**20))
+    key = aot.extension_key("full disk\n", [])
+    assert aot.build_extension(key, exports) is None
+    assert aot.build_failure(key) is None
+    monkeypatch.setattr(shutil, "disk_usage", lambda path: usage(10**11, 10**10, 9 * 10**10))
+    assert aot.build_extension(key, exports) is None
+    assert aot.build_failure(key).startswith("RuntimeError: Attempted to compile")
+
+
 @pytest.mark.parametrize("setting", ["off", "0"])
 def test_the_switch_and_the_cache_turn_it_off(tmp_path, monkeypatch, setting):
     monkeypatch.setenv(CACHE_ENV, str(tmp_path))

@@ -184,11 +184,8 @@ def test_the_signature_found_without_numba_is_numbas_own(lumped_model):
     ours, _ = sigutils.normalize_signature("i8" + engine._signature(args))
 
     def plain(t):
-        if isinstance(t, types.Array):
-            return types.Array(t.dtype, t.ndim, t.layout)
-        if isinstance(t, types.BaseTuple):
-            return types.Tuple(tuple(plain(v) for v in t))
-        return t
+        return types.Array(t.dtype, t.ndim, t.layout) if isinstance(t, types.Array) else t
 
     assert tuple(ours) == tuple(plain(numba.typeof(a)) for a in args)
     assert engine._signature(args[:1] + (np.asfortranarray(np.zeros((2, 2))),) + args[2:]) is None
+    assert engine._signature(args[:1] + ((1.0, 2.0),) + args[2:]) is None  # a tuple: the JIT path
