@@ -42,7 +42,7 @@ from scipy.integrate import solve_ivp
 
 from hdm_mj.mount import MountModel, load_model
 from hdm_mj.mount.params import parse_mount
-from hdm_mj.rig import DrivenLinearSystem, sweep
+from hdm_mj.rig import sweep
 from hdm_mj.rig.lanes import CONTRACTION_FLOOR, SETTLE_SHARE
 from hdm_mj.rig.harmonic import FORCE, engine_for, harmonic_batch, operating_point
 from hdm_mj.rig.observers import observer_states
@@ -116,7 +116,7 @@ def _scales(model, f, X, orbit):
     ``orbit`` (n, samples). A state the linearisation at rest does not move (the free air of the
     cavitation model, the cavitation clock) gets its swing in the nonlinear orbit; with the
     linear amplitude alone its atol was 1e-38 and LSODA crawled (a case took over 15 minutes)."""
-    sysl = DrivenLinearSystem.from_linear_system(model.linearized(PRELOAD))
+    sysl = operating_point(model, PRELOAD)[1]
     Z, K = sysl.response(np.array([2 * np.pi * f]))
     swing = 0.5 * np.ptp(orbit, axis=1)
     return np.maximum(np.maximum(np.abs(Z[0]) * X, swing), 1e-15), abs(K[0]) * X, sysl
@@ -487,10 +487,9 @@ def bench_mount(name, model, freqs, costs):
 def stability_steps(model, freq_hz) -> np.ndarray:
     """Fewest RK4 steps per period for which every moving pole of the mount linearised at the
     preload is inside RK4's stability region (|R(h lambda)| <= 1): below it any RK4 run diverges."""
-    from hdm_mj.rig.linear import CONSERVED_POLE_RATIO, rk4_amplification
+    from hdm_mj.rig.linear import moving_poles, rk4_amplification
 
-    p = operating_point(model, PRELOAD)[1].poles()
-    p = p[np.abs(p) > CONSERVED_POLE_RATIO * np.abs(p).max()]
+    p = moving_poles(operating_point(model, PRELOAD)[1].poles())
     n = np.ones(np.shape(freq_hz), np.int64)
     while True:
         bad = np.any(np.abs(rk4_amplification(p[None, :] / (freq_hz * n)[:, None])) > 1.0, axis=1)

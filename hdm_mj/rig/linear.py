@@ -28,6 +28,7 @@ from . import planning_kernels
 from .planning_kernels import kernels
 
 __all__ = ["DrivenLinearSystem", "HarmonicDrive", "matrix_powers", "rk4_amplification", "settle_time_constant",
+           "moving_poles",
            "CONSERVED_POLE_RATIO"]
 
 #: a pole this much smaller than the largest is a conserved mode (carries the mean, not the motion)
@@ -103,12 +104,14 @@ class DrivenLinearSystem:
         (A, its balancing d, the driven states, b_x, b_v, c, d_x, d_v, the moving poles fastest
         first, the slowest time constant), computed once."""
         A, b_x, b_v, c = (np.ascontiguousarray(v, float) for v in (self.A, self.b_x, self.b_v, self.c))
-        p = self._poles
-        p = p[np.abs(p) > CONSERVED_POLE_RATIO * np.abs(p).max()] if p.size else p
+        p = moving_poles(self._poles)
         p = np.ascontiguousarray(p[np.argsort(-np.abs(p), kind="stable")], complex)
-        # the slowest decay for the planners' window budgets; computed here without refusing an
-        # unstable system (the responses exist there; plan_steps and plan_cases refuse it first)
-        slowest = 0.0 if not p.size else float(1.0 / (-p.real).min()) if np.all(p.real < 0) else math.nan
+        # the slowest decay for the planners' window budgets, without refusing an unstable system
+        # here (its responses exist; plan_steps and plan_cases refuse it first)
+        try:
+            slowest = self._settle[0]
+        except ParameterError:
+            slowest = math.nan
         # (balance_scaling and driven_states are never compiled: see planning_kernels)
         return (A, planning_kernels.balance_scaling(A), planning_kernels.driven_states(A, b_x, b_v), b_x, b_v, c,
                 float(self.d_x), float(self.d_v), p, slowest)
@@ -215,16 +218,20 @@ def rk4_amplification(z) -> np.ndarray:
     return 1 + z * (1 + z / 2 * (1 + z / 3 * (1 + z / 4)))
 
 
+def moving_poles(poles: np.ndarray) -> np.ndarray:
+    """The poles without the conserved ones (magnitude at most :data:`CONSERVED_POLE_RATIO` of
+    the largest: a zero pole computed in floating point)."""
+    p = np.asarray(poles)
+    return p[np.abs(p) > CONSERVED_POLE_RATIO * np.abs(p).max()] if p.size else p
+
+
 def settle_time_constant(poles: np.ndarray) -> tuple[float, float]:
     """(slowest, fastest) decay time constants of a linearisation, skipping conserved modes.
 
     A displacement-driven mount has a zero pole (the fluid volume balance is conserved); it carries
     the mean, not the first harmonic, so it does not delay settling.
     """
-    p = np.asarray(poles)
-    if p.size == 0:
-        return 0.0, math.inf
-    p = p[np.abs(p) > CONSERVED_POLE_RATIO * np.abs(p).max()]
+    p = moving_poles(poles)
     if p.size == 0:
         return 0.0, math.inf
     if np.any(p.real >= 0):

@@ -189,13 +189,12 @@ def plan_cases(system: DrivenLinearSystem, x_eq: np.ndarray, freq_hz, amp_m, *, 
             f, X, *system._planning, _TRIED, target, MAX_STEPS_PER_PERIOD, math.log(1.0 / rtol), system._projector,
             system._held_state, x_eq, mask)
     except (ZeroDivisionError, OverflowError):  # uncompiled: Python raises where IEEE gives inf or NaN
-        raise ComputationError(f"plan_cases: the linear model's plan of one of the cases at {f} Hz, amplitudes {X} m "
-                               "is not finite (RK4 error, start or quasi-Newton start: a singular or overflowing "
-                               "linearisation)") from None
-    if bad >= 0:
-        raise ComputationError(f"plan_cases: the linear model's plan of the case at {f[bad]} Hz, amplitude {X[bad]} m "
-                               "is not finite (RK4 error, start or quasi-Newton start: a singular or overflowing "
-                               "linearisation)")
+        bad = None
+    if bad is None or bad >= 0:
+        which = (f"one of the cases at {f} Hz, amplitudes {X} m" if bad is None
+                 else f"the case at {f[bad]} Hz, amplitude {X[bad]} m")
+        raise ComputationError(f"plan_cases: the linear model's plan of {which} is not finite (RK4 error, start or "
+                               "quasi-Newton start: a singular or overflowing linearisation)")
     return CasePlan(StepPlan(dt, n0, np.full(f.shape, 2, np.int64), wmax, err, decay), x0, H0, D)
 
 
