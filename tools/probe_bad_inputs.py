@@ -33,6 +33,7 @@ import signal
 import sys
 import tempfile
 import traceback
+import types
 import warnings
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -682,12 +683,26 @@ add_api("modal_analysis(amplitude nan)", _scene(lambda s: __import__("hdm_mj.pms
 
 
 
+def _load_extra_cases() -> None:
+    """Cases of one area of the code may live beside this file as ``probe_cases_*.py`` (each defines
+    ``register(probe)`` and adds its cases through ``probe.add_cli``, ``probe.add_api`` ...), so
+    that the classes added for one part of the code do not all edit this file."""
+    import importlib.util
+
+    for path in sorted(Path(__file__).parent.glob("probe_cases_*.py")):
+        spec = importlib.util.spec_from_file_location(path.stem, path)
+        module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
+        module.register(types.SimpleNamespace(**globals()))
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("-k", default="", help="only cases whose name contains this")
     p.add_argument("--area", choices=("cli", "params", "scene", "api"))
     p.add_argument("-v", "--verbose", action="store_true", help="print each case's message")
     a = p.parse_args(argv)
+    _load_extra_cases()
     counts = {CLEAR: 0, MISLEADING: 0, BAD: 0}
     chosen = [c for c in CASES if a.k in c.name and (a.area is None or c.area == a.area)]
     _warm_up()

@@ -90,8 +90,9 @@ def test_the_probe_still_builds_its_cases():
     sys.modules[spec.name] = probe  # its dataclasses look their module up there
     try:
         spec.loader.exec_module(probe)
+        probe._load_extra_cases()  # the probe_cases_*.py beside it
     finally:
         del sys.modules[spec.name]
     names = [c.name for c in probe.CASES]
     assert len(names) >= 120 and len(set(names)) == len(names)
-    assert {c.area for c in probe.CASES} == {"cli", "params", "scene", "api"}
+    assert {c.area for c in probe.CASES} == {"cli", "params", "scene", "api"}, "an area the probe's --area lacks"
