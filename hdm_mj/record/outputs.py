@@ -126,7 +126,7 @@ class OutputFolder:
         entries = {}
         for p in self.files:
             if p.is_file():
-                entries[p.name] = {"bytes": p.stat().st_size, "sha256": _sha256(p)}
+                entries[p.relative_to(self.path).as_posix()] = {"bytes": p.stat().st_size, "sha256": _sha256(p)}
         previous = set((self._previous or {}).get("files", {})) | set((self._previous or {}).get("stale_files", []))
         stale = sorted(n for n in previous - set(entries) if (self.path / n).exists())
         manifest = {

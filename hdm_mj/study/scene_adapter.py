@@ -18,6 +18,7 @@ import os
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
+from xml.sax.saxutils import escape as xml_escape
 
 import mujoco
 import numpy as np
@@ -207,17 +208,25 @@ def edit_spec(scene, layout: RigidLayout, places: dict[str, SceneMount], *, body
 
 
 def scene_files(scene, layout: RigidLayout, places: dict[str, SceneMount], *, name: str, folder: Path,
-                body: str = "powertrain", hdm_sets: dict | None = None) -> dict[str, str]:
-    """Text of a scene file (``name``) with the mounts of ``layout``, and of the rubber-mount files it
-    declares, for writing into ``folder``: the scene ``simulate`` and ``modes`` accept.
+                write, body: str = "powertrain", hdm_sets: dict | None = None) -> dict[str, Path]:
+    """Write a scene file (``name``) with the mounts of ``layout``, and the rubber-mount files it
+    declares, into ``folder``: the scene ``simulate`` and ``modes`` accept, from any working folder.
 
     Rubber rates go into new ``kind = "rubber"`` files (``NAME_mounts/MOUNT.toml``) beside the
-    scene; an HDM parameter file is referred to by its path relative to ``folder``.
+    scene; an HDM parameter file is referred to by its path relative to ``folder`` (the loader
+    resolves a relative path against the scene file's folder). ``write(name, text)`` writes one
+    file (``name`` relative to ``folder``) and returns its path; the returned dict maps the names
+    to those paths.
+
+    The rubber files are written first: MuJoCo compiles the scene to write its XML, and the
+    plugins then read their files, by absolute path (the working folder may be any).
     """
     from ..units import in_unit
 
+    folder = Path(folder).resolve()
     spec = edit_spec(scene, layout, places, body=body, keep_rubber_texts=True, hdm_sets=hdm_sets)
-    files: dict[str, str] = {}
+    written: dict[str, Path] = {}
+    relative: dict[str, str] = {}  # absolute path given to the compiler -> what the file says
     sub = f"{Path(name).stem}_mounts"
     for inst in spec.plugins:
         mname = inst.name
@@ -230,10 +239,20 @@ def scene_files(scene, layout: RigidLayout, places: dict[str, SceneMount], *, na
             for ax in sorted(places[mname].axes):
                 lines.append(f'{ax} = "{in_unit(float(mt.rates["xyz".index(ax)]), "N/mm"):.6g} N/mm"')
             lines += ["", "[damping]", f'loss_angle = "{p.loss_angle_deg:g} deg"', f'frequency = "{p.reference_hz:g} Hz"', ""]
-            files[f"{sub}/{mname}.toml"] = "\n".join(lines)
-            inst.config = {**inst.config, "mount": f"{sub}/{mname}.toml"}
+            rel = f"{sub}/{mname}.toml"
+            written[rel] = write(rel, "\n".join(lines))
+            absolute = str(folder / rel)
         elif inst.name in {b.name for b in scene.mounts} and inst.config.get("mount", "").endswith(".toml"):
-            inst.config = {**inst.config, "mount": os.path.relpath(inst.config["mount"], Path(folder).resolve())}
+            absolute = str(Path(inst.config["mount"]).resolve())
+            rel = Path(os.path.relpath(absolute, folder)).as_posix()
+        else:
+            continue
+        inst.config = {**inst.config, "mount": absolute}
+        relative[absolute] = rel
+    text = spec.to_xml()
+    for absolute, rel in relative.items():
+        text = text.replace(f'value="{xml_escape(absolute, {chr(34): "&quot;"})}"',
+                            f'value="{xml_escape(rel, {chr(34): "&quot;"})}"')
     # MJCF cannot say refsite on a plugin actuator (the instances' refsite config gives it)
-    files[name] = re.sub(r'(<plugin\b[^>]*?)\s+refsite="[^"]*"', r"\1", spec.to_xml())
-    return files
+    written[name] = write(name, re.sub(r'(<plugin\b[^>]*?)\s+refsite="[^"]*"', r"\1", text))
+    return written

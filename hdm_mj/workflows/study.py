@@ -146,13 +146,14 @@ def _write_best_scene(out, result, evaluator, study) -> dict[str, Path]:
 
     base, layout, places, sets = evaluator.design_at(result.best_x)
     base = base if base is not None else load_scene(study.scene)
-    files = {}
-    for name, text in scene_files(base, layout, places, name=BEST_SCENE, folder=out.path, body=study.body,
-                                  hdm_sets=sets).items():
+
+    def write(name, text):
         with atomic_write(out.file(name)) as fh:
             fh.write(text)
-        files[name] = out.path / name
-    return files
+        return out.path / name
+
+    return scene_files(base, layout, places, name=BEST_SCENE, folder=out.path, write=write, body=study.body,
+                       hdm_sets=sets)
 
 
 def _write_figures(out, result, evaluator, vcols, qcols) -> dict[str, Path]:
