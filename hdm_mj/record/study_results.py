@@ -36,6 +36,22 @@ def _num(v: float):
     return v if math.isfinite(v) else None
 
 
+class _NotThisStudy(ValueError):
+    pass
+
+
+def _journal_row(r, nx: int, nq: int):
+    """((phase, index), (x, values, status)) of one parsed journal line of a study of ``nx``
+    variables and ``nq`` quantities."""
+    key = (r["phase"], int(r["index"]))
+    row = (np.array(r["x"], float), np.array([math.nan if v is None else v for v in r["values"]], float), r["status"])
+    if not isinstance(key[0], str) or not isinstance(row[2], str):
+        raise _NotThisStudy("its phase and status must be text")
+    if row[0].shape != (nx,) or row[1].shape != (nq,):
+        raise _NotThisStudy(f"{row[0].size} variable(s) and {row[1].size} value(s), where the study has {nx} and {nq}")
+    return key, row
+
+
 class Journal:
     """The append-only evaluation journal of one study run (see the module docstring).
 
@@ -49,6 +65,9 @@ class Journal:
         self.rows: dict[tuple[str, int], tuple[np.ndarray, np.ndarray, str]] = {}
         self.resumed = 0
         lines = []
+        if self.path.is_dir():
+            raise OutputError(f"{self.path}: is a folder, not a study journal (the study writes its journal there: "
+                              f"rename or remove the folder)")
         if resume and self.path.exists():
             lines = self._read()
         elif resume:
@@ -61,7 +80,14 @@ class Journal:
         self._fd = os.open(self.path, os.O_WRONLY | os.O_APPEND)
 
     def _read(self) -> list[str]:
-        text = self.path.read_text()
+        not_ours = f"--resume: {self.path} is not a study journal (an evaluations.jsonl that hdm-mj study wrote)"
+        try:
+            text = self.path.read_bytes().decode("utf-8")
+        except OSError as exc:
+            raise OutputError(f"--resume: {self.path}: cannot be read ({exc.strerror or exc})") from None
+        except UnicodeDecodeError as exc:
+            raise OutputError(f"{not_ours}: not UTF-8 text (byte 0x{exc.object[exc.start]:02x} at offset "
+                              f"{exc.start}); run without --resume to start over") from None
         lines = text.split("\n")
         complete, torn = (lines[:-1], lines[-1]) if not text.endswith("\n") else (lines[:-1], "")
         if not complete:
@@ -69,8 +95,11 @@ class Journal:
         try:
             head = json.loads(complete[0])
         except ValueError:
-            raise OutputError(f"--resume: {self.path}: the first line is not a study journal header") from None
-        head.pop("journal", None)
+            head = None
+        if not isinstance(head, dict) or head.pop("journal", None) != "hdm-mj study":
+            raise OutputError(f"{not_ours}: its first line is not a study journal header; run without --resume "
+                              f"to start over")
+        nx, nq = len(self.header.get("variables", [])), len(self.header.get("quantities", []))
         for key in ("study", "digest", "variables", "quantities"):
             if head.get(key) != self.header.get(key):
                 raise OutputError(f"--resume: {self.path} was written by another study description ({key} "
@@ -78,14 +107,13 @@ class Journal:
         kept = []
         for n, line in enumerate(complete[1:], 2):
             try:
-                r = json.loads(line)
-                key = (r["phase"], int(r["index"]))
-                row = (np.array(r["x"], float), np.array([math.nan if v is None else v for v in r["values"]], float),
-                       str(r["status"]))
-            except (ValueError, KeyError, TypeError):
+                key, row = _journal_row(json.loads(line), nx, nq)
+            except (ValueError, KeyError, TypeError) as exc:
                 if n == len(complete):
                     break  # a torn line a kill left before its newline reached the disk
-                raise OutputError(f"--resume: {self.path} line {n} is not a journal row; the file is damaged") from None
+                why = f" ({exc.args[0]})" if isinstance(exc, _NotThisStudy) else ""
+                raise OutputError(f"--resume: {self.path} line {n} is not a journal row of this study{why}; the file "
+                                  f"is damaged: run without --resume to start over") from None
             self.rows[key] = row
             kept.append(line)
         del torn  # an unterminated last line is never complete

@@ -12,18 +12,21 @@ from __future__ import annotations
 import hashlib
 import math
 import re
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from ..errors import ParameterError
+from ..mount.reader import read_toml_file, suggest
 from ..units import to_si
 from .quantities import QUANTITY_HELP, check_quantity
 
 __all__ = ["Study", "Variable", "Goal", "Excitation", "DoeSpec", "OptimizeSpec", "RobustnessSpec", "load_study",
-           "parse_study", "VARIABLE_KINDS"]
+           "parse_study", "VARIABLE_KINDS", "MAX_DESIGN_POINTS"]
+
+#: the most design points one phase (a DOE, a robustness check) may ask for
+MAX_DESIGN_POINTS = 200_000
 
 #: per mount: what a variable may change, its SI unit and the unit its table column uses
 VARIABLE_KINDS = {
@@ -150,8 +153,28 @@ def _where(path, key):
     return f"{path}: '{key}'"
 
 
-def _quantity(value, unit, path, key):
-    return to_si(value, unit, where=str(path), field=key)
+def _quantity(value, unit, path, key, *, positive=False):
+    v = to_si(value, unit, where=str(path), field=key)
+    if positive and not v > 0:
+        raise ParameterError(f"{_where(path, key)} = {value!r}: expected a value > 0")
+    return v
+
+
+def _refuse_unknown(path, key, given, allowed) -> None:
+    """Refuse keys of table ``key`` (``""``: the top level) that are not ``allowed``, naming the closest."""
+    extra = [k for k in given if k not in allowed]
+    if extra:
+        at = f"{_where(path, key)}: " if key else f"{path}: "
+        raise ParameterError(f"{at}unknown key '{extra[0]}'{suggest(extra[0], allowed)}"
+                             + (f" (and {', '.join(map(repr, extra[1:]))})" if extra[1:] else "")
+                             + f"; allowed: {', '.join(sorted(allowed))}")
+
+
+def _text(data, key, path, default):
+    v = data.get(key, default)
+    if not isinstance(v, str):
+        raise ParameterError(f"{_where(path, key)} = {v!r}: expected a string")
+    return v
 
 
 def _variable(name, spec, path) -> Variable:
@@ -159,10 +182,7 @@ def _variable(name, spec, path) -> Variable:
     if not isinstance(spec, dict):
         raise ParameterError(f"{_where(path, key)} = {spec!r}: expected a table such as "
                              f"{{ lower = \"50 N/mm\", upper = \"300 N/mm\" }}")
-    allowed = {"targets", "lower", "upper", "nominal", "tolerance", "choices"}
-    extra = set(spec) - allowed
-    if extra:
-        raise ParameterError(f"{_where(path, key)}: unknown keys {sorted(extra)} (allowed: {sorted(allowed)})")
+    _refuse_unknown(path, key, spec, {"targets", "lower", "upper", "nominal", "tolerance", "choices"})
     targets = spec.get("targets", [name])
     if isinstance(targets, str) or not isinstance(targets, list) or not targets:
         raise ParameterError(f"{_where(path, key + '.targets')} = {targets!r}: expected a list of targets")
@@ -210,6 +230,8 @@ def _variable(name, spec, path) -> Variable:
 
 
 def _plain(value, path, key) -> float:
+    if isinstance(value, bool):
+        raise ParameterError(f"{_where(path, key)} = {value!r}: expected a number, not a boolean")
     try:
         v = float(value)
     except (TypeError, ValueError):
@@ -222,10 +244,7 @@ def _plain(value, path, key) -> float:
 def _goal(spec, path, key, *, objective: bool, excitations, evaluator) -> Goal:
     if not isinstance(spec, dict) or "quantity" not in spec:
         raise ParameterError(f"{_where(path, key)} = {spec!r}: expected a table with 'quantity' ({QUANTITY_HELP})")
-    allowed = {"quantity", "sense", "weight"} if objective else {"quantity", "min", "max"}
-    extra = set(spec) - allowed
-    if extra:
-        raise ParameterError(f"{_where(path, key)}: unknown keys {sorted(extra)} (allowed: {sorted(allowed)})")
+    _refuse_unknown(path, key, spec, {"quantity", "sense", "weight"} if objective else {"quantity", "min", "max"})
     q = str(spec["quantity"])
     unit = check_quantity(q, excitations=excitations, evaluator=evaluator, where=_where(path, key + ".quantity"))
     if objective:
@@ -249,10 +268,8 @@ def _excitation(name, spec, path) -> Excitation:
     key = f"excitations.{name}"
     if not isinstance(spec, dict):
         raise ParameterError(f"{_where(path, key)} = {spec!r}: expected a table (line, band, torque, scene)")
-    extra = set(spec) - {"line", "band", "torque", "scene"}
-    if extra:
-        raise ParameterError(f"{_where(path, key)}: unknown keys {sorted(extra)} (allowed: band, line, scene, torque)")
-    line = _quantity(spec["line"], "Hz", path, key + ".line") if "line" in spec else None
+    _refuse_unknown(path, key, spec, {"line", "band", "torque", "scene"})
+    line = _quantity(spec["line"], "Hz", path, key + ".line", positive=True) if "line" in spec else None
     band = None
     if "band" in spec:
         b = spec["band"]
@@ -274,20 +291,18 @@ def _section(data, name, cls, path, conv):
     spec = data[name]
     if not isinstance(spec, dict):
         raise ParameterError(f"{_where(path, name)}: expected a table")
-    fields = cls.__dataclass_fields__
-    extra = set(spec) - set(fields)
-    if extra:
-        raise ParameterError(f"{_where(path, name)}: unknown keys {sorted(extra)} (allowed: {sorted(fields)})")
+    _refuse_unknown(path, name, spec, set(cls.__dataclass_fields__))
     kw = {}
     for k, v in spec.items():
         kw[k] = conv.get(k, lambda x, k=k: x)(v) if k in conv else v
     return cls(**kw)
 
 
-def _int(path, key, minimum=1):
+def _int(path, key, minimum=1, maximum=None):
     def conv(v):
-        if isinstance(v, bool) or not isinstance(v, int) or v < minimum:
-            raise ParameterError(f"{_where(path, key)} = {v!r}: expected a whole number >= {minimum}")
+        if isinstance(v, bool) or not isinstance(v, int) or v < minimum or (maximum is not None and v > maximum):
+            within = f"from {minimum} to {maximum}" if maximum is not None else f">= {minimum}"
+            raise ParameterError(f"{_where(path, key)} = {v!r}: expected a whole number {within}")
         return v
     return conv
 
@@ -303,16 +318,18 @@ def _choice(path, key, options):
 def _layout_settings(data: dict, path: Path):
     """The crank axis, the HDM's rate (None: static), and the forced-response window of a study."""
     crank = data.get("crank_axis", [1.0, 0.0, 0.0])
-    if not (isinstance(crank, list) and len(crank) == 3 and np.linalg.norm(np.asarray(crank, float)) > 0):
-        raise ParameterError(f"{_where(path, 'crank_axis')} = {crank!r}: expected three numbers, not all zero")
+    numbers = isinstance(crank, list) and all(isinstance(c, (int, float)) and not isinstance(c, bool) for c in crank)
+    if not (numbers and len(crank) == 3 and np.all(np.isfinite(crank)) and np.linalg.norm(np.asarray(crank, float)) > 0):
+        raise ParameterError(f"{_where(path, 'crank_axis')} = {crank!r}: expected three finite numbers, not all zero "
+                             f"(the crank's direction in the body frame, e.g. [1, 0, 0])")
     hdm_rate = None
     if "hdm_rate" in data and data["hdm_rate"] != "static":
         hr = data["hdm_rate"]
         if not isinstance(hr, dict) or set(hr) != {"frequency", "amplitude"}:
             raise ParameterError(f"{_where(path, 'hdm_rate')} = {hr!r}: expected \"static\" or "
                                  f"{{ frequency = \"10 Hz\", amplitude = \"0.1 mm\" }}")
-        hdm_rate = (_quantity(hr["frequency"], "Hz", path, "hdm_rate.frequency"),
-                    _quantity(hr["amplitude"], "m", path, "hdm_rate.amplitude"))
+        hdm_rate = (_quantity(hr["frequency"], "Hz", path, "hdm_rate.frequency", positive=True),
+                    _quantity(hr["amplitude"], "m", path, "hdm_rate.amplitude", positive=True))
     window = data.get("force_window", {})
     if not isinstance(window, dict) or set(window) - {"settle", "duration"}:
         raise ParameterError(f"{_where(path, 'force_window')} = {window!r}: expected {{ settle = \"2 s\", duration = \"1 s\" }}")
@@ -340,16 +357,36 @@ def _check_phases(path: Path, doe, opt, rob, objectives, variables) -> None:
                              f"use design = \"nominal\"")
 
 
+def _check_factorial_size(path: Path, doe, variables) -> None:
+    """A full factorial's points are levels ** variables (a choice: its number of sets): refused when
+    too many, before any design runs."""
+    if doe is None or doe.method != "full_factorial":
+        return
+    count = math.prod(len(v.choices) if v.is_choice else doe.levels for v in variables)
+    if count > MAX_DESIGN_POINTS:
+        raise ParameterError(f"{_where(path, 'doe.levels')} = {doe.levels}: a full factorial of {len(variables)} "
+                             f"variables at {doe.levels} levels makes {count:.3g} points (at most {MAX_DESIGN_POINTS}); "
+                             f"use fewer levels or method = \"latin_hypercube\" with 'samples'")
+
+
 def parse_study(data: dict, *, path: Path, digest: str = "") -> Study:
     """A :class:`Study` from a parsed TOML table (``path`` locates relative files and names errors)."""
     path = Path(path)
     known = {"name", "description", "scene", "evaluator", "body", "crank_axis", "hdm_rate", "force_window",
              "excitations", "variables", "objectives", "constraints", "doe", "optimize", "robustness"}
-    extra = set(data) - known
-    if extra:
-        raise ParameterError(f"{path}: unknown keys {sorted(extra)} (allowed: {sorted(known)})")
-    if "scene" not in data or not isinstance(data["scene"], str):
+    _refuse_unknown(path, "", data, known)
+    if "scene" not in data:
         raise ParameterError(f"{path}: 'scene' is missing: the MJCF scene of the layout, relative to the study file")
+    _text(data, "scene", path, "")
+    for key in ("name", "description", "body"):
+        _text(data, key, path, "")
+    for key in ("excitations", "variables", "doe", "optimize", "robustness"):
+        if key in data and not isinstance(data[key], dict):
+            raise ParameterError(f"{_where(path, key)} = {data[key]!r}: expected a table [{key}]")
+    for key in ("objectives", "constraints"):
+        if key in data and not isinstance(data[key], list):
+            raise ParameterError(f"{_where(path, key)} = {data[key]!r}: expected a list of tables, each "
+                                 f"under its own [[{key}]] header")
     scene = (path.parent / data["scene"]).resolve()
     if not scene.is_file():
         raise ParameterError(f"{path}: 'scene' = {data['scene']!r}: no such file ({scene})")
@@ -379,16 +416,17 @@ def parse_study(data: dict, *, path: Path, digest: str = "") -> Study:
                              f"({QUANTITY_HELP})")
     doe = _section(data, "doe", DoeSpec, path, {
         "method": _choice(path, "doe.method", ("latin_hypercube", "full_factorial")),
-        "samples": _int(path, "doe.samples"), "levels": _int(path, "doe.levels", 2), "seed": _int(path, "doe.seed", 0)})
+        "samples": _int(path, "doe.samples", 1, MAX_DESIGN_POINTS), "levels": _int(path, "doe.levels", 2), "seed": _int(path, "doe.seed", 0)})
     opt = _section(data, "optimize", OptimizeSpec, path, {
         "method": _choice(path, "optimize.method", ("SLSQP", "differential_evolution")),
         "maxiter": _int(path, "optimize.maxiter"), "seed": _int(path, "optimize.seed", 0),
         "popsize": _int(path, "optimize.popsize", 2), "tol": lambda v: _plain(v, path, "optimize.tol"),
         "start": _choice(path, "optimize.start", ("nominal", "doe"))})
     rob = _section(data, "robustness", RobustnessSpec, path, {
-        "samples": _int(path, "robustness.samples", 2), "seed": _int(path, "robustness.seed", 0),
+        "samples": _int(path, "robustness.samples", 2, MAX_DESIGN_POINTS), "seed": _int(path, "robustness.seed", 0),
         "design": _choice(path, "robustness.design", ("optimum", "nominal"))})
     _check_phases(path, doe, opt, rob, objectives, variables)
+    _check_factorial_size(path, doe, variables)
     return Study(path=path, name=str(data.get("name", path.stem)), scene=scene, evaluator=evaluator,
                  variables=variables, objectives=objectives, constraints=constraints, excitations=excitations,
                  body=str(data.get("body", "powertrain")), crank_axis=tuple(float(c) for c in crank),
@@ -399,13 +437,10 @@ def parse_study(data: dict, *, path: Path, digest: str = "") -> Study:
 def load_study(path) -> Study:
     """Read and check a study file (see the module docstring)."""
     path = Path(path)
+    data = read_toml_file(path)  # as the mount files are read: a byte-order mark accepted, not-UTF-8 named
     try:
         raw = path.read_bytes()
     except OSError as exc:
         raise ParameterError(f"study '{path}': cannot read it ({exc.strerror or exc})") from None
-    try:
-        data = tomllib.loads(raw.decode())
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-        raise ParameterError(f"{path}: not valid TOML: {exc}") from None
     return parse_study(data, path=path, digest=hashlib.sha256(raw).hexdigest()[:16])
 

@@ -16,11 +16,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .description import DoeSpec, Variable
+from .description import MAX_DESIGN_POINTS, DoeSpec, Variable
 
 __all__ = ["doe_points", "Sensitivity", "sensitivity", "MAX_FACTORIAL_POINTS"]
 
-MAX_FACTORIAL_POINTS = 200_000
+MAX_FACTORIAL_POINTS = MAX_DESIGN_POINTS  # a study file's are refused on reading (study.description)
 
 
 def _levels(v: Variable, n: int) -> np.ndarray:

@@ -32,7 +32,7 @@ def test_the_test_study_reads_in_si(four_study):
     ({"variables": {"rl.rate_y": {"lower": "2 mm", "upper": "3 mm"}}}, "expected a quantity of dimension"),
     ({"variables": {"rl.rate_y": {"lower": "300 N/mm", "upper": "200 N/mm"}}}, "expected lower < upper"),
     ({"variables": {"rl.rate_y": {"upper": "200 N/mm"}}}, "missing 'lower'"),
-    ({"variables": {"rl.rate_y": {"lower": "1 N/mm", "upper": "2 N/mm", "step": 1}}}, "unknown keys \\['step'\\]"),
+    ({"variables": {"rl.rate_y": {"lower": "1 N/mm", "upper": "2 N/mm", "step": 1}}}, "unknown key 'step'"),
     ({"objectives": [{"quantity": "stiffness"}]}, "'stiffness': not a study quantity"),
     ({"objectives": [{"quantity": "frequency:wobble"}]}, "'wobble' is not a DOF"),
     ({"objectives": [{"quantity": "clearance:idle"}]}, "no excitation 'idle'"),
@@ -41,7 +41,7 @@ def test_the_test_study_reads_in_si(four_study):
     ({"optimize": {"method": "newton"}}, "'optimize.method' = 'newton': expected one of SLSQP"),
     ({"optimize": None}, "no study to run"),
     ({"robustness": {"design": "optimum"}, "optimize": None}, "the study has no \\[optimize\\]"),
-    ({"colour": "red"}, "unknown keys \\['colour'\\]"),
+    ({"colour": "red"}, "unknown key 'colour'"),
 ])
 def test_mistakes_are_named(changes, message):
     with pytest.raises(ParameterError, match=message) as info:
