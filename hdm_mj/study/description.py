@@ -241,6 +241,13 @@ def _plain(value, path, key) -> float:
     return v
 
 
+def _positive(value, path, key) -> float:
+    v = _plain(value, path, key)
+    if not v > 0:
+        raise ParameterError(f"{_where(path, key)} = {value!r}: expected a number > 0")
+    return v
+
+
 def _goal(spec, path, key, *, objective: bool, excitations, evaluator) -> Goal:
     if not isinstance(spec, dict) or "quantity" not in spec:
         raise ParameterError(f"{_where(path, key)} = {spec!r}: expected a table with 'quantity' ({QUANTITY_HELP})")
@@ -331,8 +338,9 @@ def _layout_settings(data: dict, path: Path):
         hdm_rate = (_quantity(hr["frequency"], "Hz", path, "hdm_rate.frequency", positive=True),
                     _quantity(hr["amplitude"], "m", path, "hdm_rate.amplitude", positive=True))
     window = data.get("force_window", {})
-    if not isinstance(window, dict) or set(window) - {"settle", "duration"}:
+    if not isinstance(window, dict):
         raise ParameterError(f"{_where(path, 'force_window')} = {window!r}: expected {{ settle = \"2 s\", duration = \"1 s\" }}")
+    _refuse_unknown(path, "force_window", window, {"settle", "duration"})
     settle = _quantity(window.get("settle", 2.0), "s", path, "force_window.settle")
     duration = _quantity(window.get("duration", 1.0), "s", path, "force_window.duration")
     if settle < 0 or duration <= 0:
@@ -420,7 +428,7 @@ def parse_study(data: dict, *, path: Path, digest: str = "") -> Study:
     opt = _section(data, "optimize", OptimizeSpec, path, {
         "method": _choice(path, "optimize.method", ("SLSQP", "differential_evolution")),
         "maxiter": _int(path, "optimize.maxiter"), "seed": _int(path, "optimize.seed", 0),
-        "popsize": _int(path, "optimize.popsize", 2), "tol": lambda v: _plain(v, path, "optimize.tol"),
+        "popsize": _int(path, "optimize.popsize", 2, MAX_DESIGN_POINTS), "tol": lambda v: _positive(v, path, "optimize.tol"),
         "start": _choice(path, "optimize.start", ("nominal", "doe"))})
     rob = _section(data, "robustness", RobustnessSpec, path, {
         "samples": _int(path, "robustness.samples", 2, MAX_DESIGN_POINTS), "seed": _int(path, "robustness.seed", 0),

@@ -101,6 +101,8 @@ def test_values_of_the_wrong_type_or_sign_are_named(tmp_path, line, field, value
     ({"constraints": [{"quantity": "frequency_max", "maximum": "1 Hz"}]},
      "'constraints\\[0\\]': unknown key 'maximum' \\(did you mean 'max'\\?\\)"),
     ({"objectives": [{"quantity": "coupling_sum", "weight": True}]}, "'objectives\\[0\\].weight' = True"),
+    ({"optimize": {"tol": -1e-6}}, "'optimize.tol' = -1e-06: expected a number > 0"),
+    ({"force_window": {"setle": "1 s"}}, "'force_window': unknown key 'setle' \\(did you mean 'settle'\\?\\)"),
 ])
 def test_other_values_and_keys_are_named(changes, message):
     data = {"scene": SCENE, "variables": {"m2.rate_z": {"lower": "40 N/mm", "upper": "400 N/mm"}},
