@@ -149,7 +149,8 @@ def angles_from_rotation(R) -> np.ndarray:
     """The three angles (deg) of :func:`rotation_from_angles` for a rotation matrix."""
     from scipy.spatial.transform import Rotation
 
-    return Rotation.from_matrix(np.asarray(R, float)).as_euler("XYZ", degrees=True)
+    # + 0.0: an unrotated mount's -0.0 would be printed and tabled as "-0"
+    return Rotation.from_matrix(np.asarray(R, float)).as_euler("XYZ", degrees=True) + 0.0
 
 
 def _arm(r) -> np.ndarray:

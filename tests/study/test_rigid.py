@@ -125,3 +125,8 @@ def test_six_dof_scene_agrees_with_mujoco_modal_analysis(rubber_6dof, gravity):
     np.testing.assert_allclose(r.energy, E_ref, atol=tol_e)
     assert r.tra_angle_deg == pytest.approx(ref.tra_roll_angle_deg, abs=1e-5 if not gravity else 0.5)
     assert set(places) == {"m1", "m2", "m3"} and places["m1"].hdm_axes == {}  # rubber stand-in for the HDM
+
+
+def test_an_unrotated_mount_has_angles_zero_not_minus_zero():
+    """The nominal angles of the bundled layout were tabled and printed as "-0" (scipy's -0.0)."""
+    assert not np.any(np.signbit(angles_from_rotation(np.eye(3))))
