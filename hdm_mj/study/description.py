@@ -332,6 +332,8 @@ def _layout_settings(data: dict, path: Path):
     hdm_rate = None
     if "hdm_rate" in data and data["hdm_rate"] != "static":
         hr = data["hdm_rate"]
+        if isinstance(hr, dict):
+            _refuse_unknown(path, "hdm_rate", hr, {"frequency", "amplitude"})
         if not isinstance(hr, dict) or set(hr) != {"frequency", "amplitude"}:
             raise ParameterError(f"{_where(path, 'hdm_rate')} = {hr!r}: expected \"static\" or "
                                  f"{{ frequency = \"10 Hz\", amplitude = \"0.1 mm\" }}")

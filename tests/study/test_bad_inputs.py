@@ -101,6 +101,7 @@ def test_values_of_the_wrong_type_or_sign_are_named(tmp_path, line, field, value
     ({"constraints": [{"quantity": "frequency_max", "maximum": "1 Hz"}]},
      "'constraints\\[0\\]': unknown key 'maximum' \\(did you mean 'max'\\?\\)"),
     ({"objectives": [{"quantity": "coupling_sum", "weight": True}]}, "'objectives\\[0\\].weight' = True"),
+    ({"hdm_rate": {"frequncy": "1 Hz", "amplitude": "1 mm"}}, "'hdm_rate': unknown key 'frequncy' \\(did you mean"),
     ({"optimize": {"tol": -1e-6}}, "'optimize.tol' = -1e-06: expected a number > 0"),
     ({"force_window": {"setle": "1 s"}}, "'force_window': unknown key 'setle' \\(did you mean 'settle'\\?\\)"),
 ])
