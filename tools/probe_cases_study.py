@@ -124,7 +124,8 @@ def register(probe) -> None:
     probe.add_cli("study: optimize.tol negative", study, "s.toml", "optimize.tol", "-1e-06",
                   files={"s.toml": small + '\n[optimize]\ntol = -1e-6\n'})
     probe.add_cli("study: force_window key misspelt", study, "s.toml", "setle", "settle",
-                  files={"s.toml": edit(small, 'evaluator = "rigid"', 'evaluator = "rigid"\nforce_window = { setle = "1 s" }')})
+                  files={"s.toml": edit(small, 'evaluator = "rigid"',
+                                        'evaluator = "rigid"\nforce_window = { setle = "1 s" }')})
     # unknown keys: named, with the closest known names
     probe.add_cli("study: top-level key misspelt", study, "s.toml", "evalutor", "evaluator",
                   files={"s.toml": edit(small, 'evaluator = "rigid"', 'evalutor = "rigid"')})

@@ -326,7 +326,8 @@ def _layout_settings(data: dict, path: Path):
     """The crank axis, the HDM's rate (None: static), and the forced-response window of a study."""
     crank = data.get("crank_axis", [1.0, 0.0, 0.0])
     numbers = isinstance(crank, list) and all(isinstance(c, (int, float)) and not isinstance(c, bool) for c in crank)
-    if not (numbers and len(crank) == 3 and np.all(np.isfinite(crank)) and np.linalg.norm(np.asarray(crank, float)) > 0):
+    if not (numbers and len(crank) == 3 and np.all(np.isfinite(crank))
+            and np.linalg.norm(np.asarray(crank, float)) > 0):
         raise ParameterError(f"{_where(path, 'crank_axis')} = {crank!r}: expected three finite numbers, not all zero "
                              f"(the crank's direction in the body frame, e.g. [1, 0, 0])")
     hdm_rate = None
@@ -426,11 +427,13 @@ def parse_study(data: dict, *, path: Path, digest: str = "") -> Study:
                              f"({QUANTITY_HELP})")
     doe = _section(data, "doe", DoeSpec, path, {
         "method": _choice(path, "doe.method", ("latin_hypercube", "full_factorial")),
-        "samples": _int(path, "doe.samples", 1, MAX_DESIGN_POINTS), "levels": _int(path, "doe.levels", 2), "seed": _int(path, "doe.seed", 0)})
+        "samples": _int(path, "doe.samples", 1, MAX_DESIGN_POINTS), "levels": _int(path, "doe.levels", 2),
+        "seed": _int(path, "doe.seed", 0)})
     opt = _section(data, "optimize", OptimizeSpec, path, {
         "method": _choice(path, "optimize.method", ("SLSQP", "differential_evolution")),
         "maxiter": _int(path, "optimize.maxiter"), "seed": _int(path, "optimize.seed", 0),
-        "popsize": _int(path, "optimize.popsize", 2, MAX_DESIGN_POINTS), "tol": lambda v: _positive(v, path, "optimize.tol"),
+        "popsize": _int(path, "optimize.popsize", 2, MAX_DESIGN_POINTS),
+        "tol": lambda v: _positive(v, path, "optimize.tol"),
         "start": _choice(path, "optimize.start", ("nominal", "doe"))})
     rob = _section(data, "robustness", RobustnessSpec, path, {
         "samples": _int(path, "robustness.samples", 2, MAX_DESIGN_POINTS), "seed": _int(path, "robustness.seed", 0),
