@@ -39,7 +39,7 @@ import numpy as np
 from ..errors import ParameterError
 from ..textfiles import read_text
 from ..units import in_unit, to_si
-from .outline import is_counter_clockwise, self_intersections
+from .outline import is_counter_clockwise, self_intersections, signed_area
 
 __all__ = ["Material", "Part", "RigidPlane", "AnalysisSettings", "Geometry", "load_geometry", "bundled_geometries",
            "TAGS", "ROLES", "MATERIAL_MODELS"]
@@ -51,6 +51,9 @@ MATERIAL_MODELS = {"mooney_rivlin": ("C10", "C01"), "neo_hooke": ("C10",), "yeoh
 DEFAULT_BULK = 2000e6  # Pa: a filled rubber's bulk modulus, about 2000 times its shear modulus
 MOUNT_SECTIONS = ("track", "fluid", "lower_chamber")
 _AXIS_TOL = 1e-12  # m: a point with r below this lies on the axis
+#: an outline whose area is below this times its size squared is flat (collinear points), and a corner
+#: whose edges' sine is below it is a straight line; relative, so rounding in the file's numbers passes
+_DEGENERATE_AREA = 1e-9
 
 
 @dataclass(frozen=True)
@@ -299,6 +302,7 @@ def _parse_part(name, sec, materials, length, where) -> Part:
         if tags[i] == "core" and role != "spring":
             raise ParameterError(f"{where}: field '{fld}.outline'[{i}]: tag 'core' (bonded to the loading head) "
                                  f"is for the part of role 'spring' only")
+    _check_not_degenerate(pts, rows, fld, where)
     crossing = self_intersections(pts)
     if crossing:
         i, j = crossing[0]
@@ -312,6 +316,28 @@ def _parse_part(name, sec, materials, length, where) -> Part:
         if t not in tags:
             raise ParameterError(f"{where}: [{fld}] (role {role}) has no edge tagged '{t}'; expected at least one")
     return Part(name, role, materials[mat], pts, tuple(tags), size)
+
+
+def _check_not_degenerate(pts: np.ndarray, rows: list, fld: str, where: str) -> None:
+    """Refuse an outline that encloses no area (all its points on one line) or that doubles back on
+    itself at a corner: gmsh meshes neither and says so misleadingly (no quadrilaterals, "change its
+    mesh_size"). The tolerance is relative to the outline's size, so it does not depend on the unit."""
+    size = float(np.ptp(pts, axis=0).max())
+    shown = ", ".join(f"[{r[0]:g}, {r[1]:g}]" for r in rows)
+    area = abs(signed_area(pts))
+    if area <= _DEGENERATE_AREA * size * size:
+        raise ParameterError(f"{where}: field '{fld}.outline' encloses no area: its points ({shown}, in the file's "
+                             f"unit) lie on one line; expected the part's cross-section, a polygon with an inside")
+    n = len(pts)
+    for i in range(n):
+        a, b, c = pts[i - 1], pts[i], pts[(i + 1) % n]
+        u, v = b - a, c - b
+        cross = u[0] * v[1] - u[1] * v[0]
+        if abs(cross) <= _DEGENERATE_AREA * np.linalg.norm(u) * np.linalg.norm(v) and np.dot(u, v) < 0:
+            raise ParameterError(f"{where}: field '{fld}.outline'[{i}] = [{rows[i][0]:g}, {rows[i][1]:g}]: the "
+                                 f"outline turns back on itself there (from [{rows[i - 1][0]:g}, {rows[i - 1][1]:g}] "
+                                 f"to [{rows[(i + 1) % n][0]:g}, {rows[(i + 1) % n][1]:g}] along one line: a "
+                                 f"cross-section of zero width); expected a simple polygon")
 
 
 def _parse_plane(name, sec, parts, where) -> RigidPlane:

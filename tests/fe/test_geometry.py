@@ -179,3 +179,18 @@ def test_a_mesh_with_a_reflex_quadrilateral_is_refused():
     arrow = np.array([[0, 1, 4, 3], [1, 2, 6, 4]])  # (2, 0) -> (1.2, 0.5) -> (1, 1): a reflex corner at (1.2, 0.5)
     with pytest.raises(ParameterError, match=r"part 'decoupler': 1 cell\(s\) of the mesh are not convex"):
         _assemble(part, points, arrow, [np.zeros((0, 2), int)] * len(part.tags))
+
+
+@pytest.mark.parametrize("outline, match", [
+    ([[10, -20, "wetted"], [20, -20, "fixed"], [30, -20, "fixed"]],
+     r"parts.decoupler.outline' encloses no area: its points \(\[10, -20\], \[20, -20\], \[30, -20\]"),
+    ([[0, -21.5, "free"], [30, -21.5, "fixed"], [30, -8, "wetted"], [30, -15, "wetted"], [0, -8, "axis"]],
+     r"parts.decoupler.outline'\[2\] = \[30, -8\]: the outline turns back on itself there \(from \[30, -21.5\] "
+     r"to \[30, -15\]"),
+], ids=["collinear points", "a corner that doubles back"])
+def test_a_degenerate_outline_is_refused_by_the_reader_naming_its_points(outline, match):
+    """A collinear outline passed the reader (no two non-adjacent edges cross) and reached gmsh,
+    whose empty mesh came out as "gmsh left non-quadrilateral cells (types []); change its
+    mesh_size": no mesh size helps. The reader now refuses it naming the file, the part's field and
+    the points as written (the reference: the rows given, which lie on one line by construction)."""
+    _bad(lambda d: d["parts"]["decoupler"].__setitem__("outline", outline), match)
