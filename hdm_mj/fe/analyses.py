@@ -175,6 +175,7 @@ class PVCurve:
     onsets: dict  # plane name -> volume (m^3) of first contact of the watched part (None: none in the range)
     contact: dict  # plane name -> bool array along volume (watched part touching)
     shapes: dict = field(default_factory=dict)  # "removed" / "added": deformed points (r, z) at the range's ends
+    watched: str = ""  # the part whose contact ``onsets`` and ``contact`` follow
 
 
 def _volume_sweep(problem: Problem, start: Control, volumes: np.ndarray, watch: str, *, what: str):
@@ -220,7 +221,7 @@ def _pv(problem: Problem, x: float, base: dict, added: float, removed: float, n:
         onset_up = _onset(V[i0:], g[i0:])
         onset_down = _onset(-V[: i0 + 1][::-1], g[: i0 + 1][::-1])
         onsets[pl] = onset_up if onset_up is not None else (-onset_down if onset_down is not None else None)
-    return PVCurve(preload, x, p0, V, P, onsets, contact, shapes)
+    return PVCurve(preload, x, p0, V, P, onsets, contact, shapes, watch)
 
 
 def upper_chamber(problem: Problem, geometry: Geometry, mount: StaticResult, preload: float) -> PVCurve:

@@ -117,9 +117,10 @@ def figure_upper(ident):
         line, = ax.plot(in_unit(c.volume, "mm^3"), in_unit(c.pressure, "kPa"), "o", ms=3,
                         label=f"{c.preload:g} N ({in_unit(c.deflection, 'mm'):.2f} mm)")
         v = np.linspace(c.volume[0], c.volume[-1], 200)
-        p = np.where(v < 0, kr * v, np.where(v <= vb, ka * v, ka * vb + kc * (v - vb)))
+        p = np.where(v < 0, kr * v, ka * v + (0.0 if vb is None else (kc - ka) * np.maximum(v - vb, 0.0)))
         ax.plot(in_unit(v, "mm^3"), in_unit(p, "kPa"), "-", lw=1, color=line.get_color())
-    ax.axvline(in_unit(vb, "mm^3"), color="0.5", ls="--", lw=1, label="decoupler contact (identified)")
+    if vb is not None:
+        ax.axvline(in_unit(vb, "mm^3"), color="0.5", ls="--", lw=1, label="decoupler contact (identified)")
     return _finish(fig, ax, "fluid added to the upper chamber (mm^3)", "pressure change (kPa)",
                    f"{ident.geometry.name}: upper chamber (FE; cf. the paper's Fig. 7)",
                    {"fontsize": 8, "title": "FE points, identified law (lines)", "title_fontsize": 8})

@@ -41,53 +41,89 @@ class UpperFit:
     preload: np.ndarray  # N
     deflection: np.ndarray  # m, the head's position at each preload
     added: np.ndarray  # Pa/m^3
-    added_contact: np.ndarray
+    added_contact: np.ndarray  # equal to ``added`` without a contact stage
     removed: np.ndarray
-    contact_volume: float  # m^3, the one the model uses
-    onsets: list  # m^3 per preload (None: no contact within the range)
+    contact_volume: float | None  # m^3, the one the model uses; None: no contact stage (the file has none)
+    onsets: list  # m^3 per preload (None: no contact stage within the range)
     rms: np.ndarray  # relative RMS residual per preload
     flags: list = field(default_factory=list)
 
+    @property
+    def has_contact_stage(self) -> bool:
+        return self.contact_volume is not None
 
-def _add_onset(curve: PVCurve) -> float | None:
-    found = [v for v in curve.onsets.values() if v is not None and v > 0]
-    return min(found) if found else None
+
+#: an onset closer to the preload's state than this fraction of the analysed volume is the base
+#: state's own contact (a gap at round-off), not a stage that starts while fluid is added
+ONSET_TOLERANCE = 1e-6
+
+
+def _contact_stage(curve: PVCurve) -> tuple[float | None, list]:
+    """(volume where the watched part starts touching while fluid is added, planes it already touches
+    at the preload), both from the FE contact state, not from volume differences."""
+    i0 = int(np.argmin(np.abs(curve.volume)))  # the base state (0 by construction)
+    tol = ONSET_TOLERANCE * float(np.abs(curve.volume).max())
+    found, at_base = [], []
+    for pl, state in curve.contact.items():
+        if state[i0]:
+            at_base.append(pl)
+        elif state[i0 + 1:].any():
+            v = curve.onsets.get(pl)
+            if v is not None and v > tol:
+                found.append(v)
+            else:
+                at_base.append(pl)
+    return (min(found) if found else None), at_base
 
 
 def fit_upper(curves: list[PVCurve]) -> UpperFit:
-    """The Table 2 columns and the contact volume from the upper chamber's p-V curves."""
-    onsets = [_add_onset(c) for c in curves]
+    """The Table 2 columns and the contact volume from the upper chamber's p-V curves.
+
+    A contact stage is where the FE contact state of the watched part (the decoupler, else the
+    spring) changes from open at the preload to closed while fluid is added. Without one at any
+    preload the fit has no contact stage (``contact_volume`` None): the chamber is one line per
+    preload each way.
+    """
+    stages = [_contact_stage(c) for c in curves]
+    onsets = [s[0] for s in stages]
     flags = []
     known = [v for v in onsets if v is not None]
     v_max = min(float(c.volume.max()) for c in curves)
+    part = curves[0].watched or "the chamber's wall"
+    vb = None
     if known:
         vb = float(np.mean(known))
         if len(known) < len(curves):
-            flags.append(f"decoupler contact found at {len(known)} of {len(curves)} preloads only; contact volume "
+            flags.append(f"contact of '{part}' found at {len(known)} of {len(curves)} preloads only; contact volume "
                          f"is their mean")
     else:
-        vb = v_max
-        flags.append(f"no decoupler contact within the analysed {in_unit(v_max, 'mm^3'):.0f} mm^3: contact_volume is the end of "
-                     f"the range and the in-contact stiffness is the one before it (FE shows no contact stage)")
-    for c in curves:
+        flags.append(f"'{part}' starts touching nothing within the analysed {in_unit(v_max, 'mm^3'):.0f} mm^3 of fluid "
+                     f"added: no contact stage (the file has no stiffness_added_contact or contact_volume)")
+    for c, (_, at_base) in zip(curves, stages):
+        if at_base:
+            flags.append(f"at {c.preload:g} N '{part}' already touches '{at_base[0]}' at the preload: its added "
+                         f"stiffness there includes that contact")
         down = [pl for pl, v in c.onsets.items() if v is not None and v < 0]
         if down:
-            flags.append(f"at {c.preload:g} N the membrane touches '{down[0]}' while fluid is removed; the model's "
+            flags.append(f"at {c.preload:g} N '{part}' touches '{down[0]}' while fluid is removed; the model's "
                          f"removal branch is linear")
     ka, kc, kr, rms = [], [], [], []
     for c in curves:
         v, p = c.volume, c.pressure
-        pre, post, neg = (v > 0) & (v <= vb), v > vb, v < 0
+        top = math.inf if vb is None else vb
+        pre, post, neg = (v > 0) & (v <= top), v > top, v < 0
         if not (pre.any() and neg.any()):
-            raise FEError(f"upper chamber at {c.preload:g} N: no FE points to fit before the contact volume "
-                          f"({in_unit(vb, 'mm^3'):.0f} mm^3) or on the removal side")
+            raise FEError(f"upper chamber at {c.preload:g} N: no FE points to fit "
+                          + ("while fluid is added" if vb is None else
+                             f"before the contact volume ({in_unit(vb, 'mm^3'):.0f} mm^3)") + " or on the removal side")
         a = _slope(v[pre], p[pre])
         b = _slope(v[post] - vb, p[post] - a * vb) if post.any() else a
         r = _slope(v[neg], p[neg])
-        model = np.where(v < 0, r * v, np.where(v <= vb, a * v, a * vb + b * (v - vb)))
+        model = np.where(v < 0, r * v, a * v + (b - a) * np.maximum(v - top, 0.0))  # continuous at the contact
         ka.append(a), kc.append(b), kr.append(r)
         rms.append(float(np.sqrt(np.mean((model - p) ** 2)) / np.abs(p).max()))
-    for name, col in (("added", ka), ("added in contact", kc), ("removed", kr)):
+    checked = (("added", ka), ("added in contact", kc), ("removed", kr)) if vb is not None else (("added", ka), ("removed", kr))
+    for name, col in checked:
         if min(col) <= 0:
             raise FEError(f"upper chamber: the {name} stiffness is not positive ({min(col):.4g} Pa/m^3): the FE "
                           f"chamber is unstable there")

@@ -91,9 +91,9 @@ def parameter_text(geometry: Geometry, rubber: StaticResult, upper: UpperFit, lo
         "[upper_chamber]",
         f"preload = {_table(upper.preload, 'N')}",
         f"stiffness_added = {_table(upper.added, 'Pa/mm^3')}",
-        f"stiffness_added_contact = {_table(upper.added_contact, 'Pa/mm^3')}",
+        *([f"stiffness_added_contact = {_table(upper.added_contact, 'Pa/mm^3')}"] if upper.has_contact_stage else []),
         f"stiffness_removed = {_table(upper.removed, 'Pa/mm^3')}",
-        f"contact_volume = {_qty(upper.contact_volume, 'mm^3')}",
+        *([f"contact_volume = {_qty(upper.contact_volume, 'mm^3')}"] if upper.has_contact_stage else []),
         "",
     ]
     if lower is not None:

@@ -371,13 +371,28 @@ def _curve(sec: Section, xkey: str, xunit: str, ykey: str, yunit: str, *, label:
     return MonotoneCurve(x, y, name=f"{sec.where}: {label}")
 
 
+#: the contact volume of a chamber without a contact stage (m^3): with the in-contact stiffness equal
+#: to the added one the stage-linear law is one line whatever this is; finite, so the laws stay finite
+NO_CONTACT_STAGE_VOLUME = 1.0
+
+
 def _upper_chamber(sec: Section) -> UpperChamberTable:
     P = sec.table("preload", "N", increasing=True, nonneg=True)
-    cols = {k: sec.table(k, "Pa/m**3", positive=True) for k in ("stiffness_added", "stiffness_added_contact", "stiffness_removed")}
+    # a chamber whose walls touch nothing (no decoupler contact, as FE identifies a spring-only
+    # part) has no contact stage: both keys absent
+    staged = [k for k in ("stiffness_added_contact", "contact_volume") if sec.has(k)]
+    if len(staged) == 1:
+        other = ({"stiffness_added_contact", "contact_volume"} - set(staged)).pop()
+        raise ParameterError(f"{sec.where}: [upper_chamber] has '{staged[0]}' without '{other}': give both (the "
+                             f"decoupler's contact stage) or neither (no contact stage)")
+    keys = ("stiffness_added", "stiffness_added_contact", "stiffness_removed") if staged else ("stiffness_added", "stiffness_removed")
+    cols = {k: sec.table(k, "Pa/m**3", positive=True) for k in keys}
     for k, v in cols.items():
         sec.same_length(P, v, "preload", k)
+    if not staged:
+        cols["stiffness_added_contact"] = cols["stiffness_added"]
     return UpperChamberTable(P, cols["stiffness_added"], cols["stiffness_added_contact"], cols["stiffness_removed"],
-                             sec.quantity("contact_volume", "m**3", positive=True))
+                             sec.quantity("contact_volume", "m**3", positive=True) if staged else NO_CONTACT_STAGE_VOLUME)
 
 
 def _lower_chamber(sec: Section) -> LowerChamber:

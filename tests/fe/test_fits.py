@@ -44,11 +44,82 @@ def test_upper_fit_recovers_the_stage_linear_law():
     assert fit.rms.max() < 1e-9 and not fit.flags
 
 
-def test_upper_fit_without_contact_says_so():
+def test_upper_fit_without_contact_has_no_contact_stage():
     fit = fit_upper([_upper_curve(0.0, 15 * PA_MM3, 15 * PA_MM3, 15 * PA_MM3, 1.0, onset=False)])
-    assert fit.contact_volume == pytest.approx(24000 * MM3)
+    assert fit.contact_volume is None and not fit.has_contact_stage
     assert fit.added_contact[0] == pytest.approx(fit.added[0])
-    assert "no decoupler contact" in fit.flags[0]
+    assert "no contact stage" in fit.flags[0]
+
+
+def _spring_only_curves(truth, *, touching_at=()):
+    """Upper-chamber curves of a part whose wall touches nothing while fluid is added (a spring-only
+    chamber): one line each way. Their volume ranges end a few ulps apart, as volume control leaves
+    them (2.4e-5 m^3 and its neighbours); ``touching_at``: preloads where the part already touches
+    a plane at the preload (contact state closed from the base state on)."""
+    out = []
+    for i, (P, a, r) in enumerate(truth):
+        v = np.linspace(-10000, 24000, 35) * MM3
+        v[-1] = np.nextafter(v[-1], np.inf) if i % 2 else np.nextafter(v[-1], -np.inf)
+        p = np.where(v < 0, r * v, a * v) * PA_MM3
+        touching = P in touching_at
+        out.append(PVCurve(P, 0.0, 0.0, v, p, {"track": 0.0 if touching else None},
+                           {"track": np.full(v.size, touching)}, watched="spring"))
+    return out
+
+
+def test_a_chamber_without_contact_is_not_fitted_a_contact_stage_from_round_off():
+    """Issue 24 item 5(a): without a contact onset the contact volume was the smallest end of the
+    ranges, and a curve ending 1e-21 m^3 beyond it had that last point fitted as a contact stage:
+    a slope of ~1e26 Pa/m^3 (or, with a negative round-off, "the added in contact stiffness is not
+    positive"). Contact now comes from the FE contact state; the reference is the law the curves
+    were made from (exact lines)."""
+    truth = [(0.0, 71.4, 74.9), (800.0, 75.2, 78.3), (2500.0, 80.7, 82.0)]
+    fit = fit_upper(_spring_only_curves(truth))
+    assert not fit.has_contact_stage
+    for i, (_, a, r) in enumerate(truth):
+        assert fit.added[i] / PA_MM3 == pytest.approx(a, rel=1e-9)
+        assert fit.added_contact[i] / PA_MM3 == pytest.approx(a, rel=1e-9)
+        assert fit.removed[i] / PA_MM3 == pytest.approx(r, rel=1e-9)
+    assert fit.rms.max() < 1e-9
+    assert any("'spring' starts touching nothing" in f and "no contact stage" in f for f in fit.flags)
+
+
+def test_a_part_touching_at_the_preload_is_no_contact_stage_and_is_flagged():
+    """A spring bearing on the track body at the highest preload (its contact state closed from the
+    base state on) starts no contact stage while fluid is added: one line, and a flag that says so."""
+    truth = [(0.0, 71.4, 74.9), (2500.0, 80.7, 82.0)]
+    fit = fit_upper(_spring_only_curves(truth, touching_at=(2500.0,)))
+    assert not fit.has_contact_stage
+    assert fit.added[1] / PA_MM3 == pytest.approx(80.7, rel=1e-9)
+    assert any("at 2500 N 'spring' already touches 'track'" in f for f in fit.flags)
+
+
+def test_a_file_without_contact_stage_loads_as_one_line_and_half_a_stage_is_refused(tmp_path):
+    """The identified file of a chamber without a contact stage has neither stiffness_added_contact
+    nor contact_volume, and the mount model reads it as one line per preload (the reference: the
+    added stiffness times the volume, at volumes far beyond any contact volume a file could give).
+    One of the two keys without the other is refused naming both."""
+    from hdm_mj.mount import load_mount
+    from hdm_mj.mount.chamber import make_upper_chamber_law
+
+    g = load_geometry("schematic_hdm")
+    rubber, _ = _fake_results(g)
+    truth = [(P, 71.4 + i, 74.9 + i) for i, P in enumerate(g.analysis.preloads)]
+    upper = fit_upper(_spring_only_curves(truth))
+    lower = fit_lower(PVCurve(np.nan, 0.0, 0.0, np.linspace(-1, 1, 5) * 1e-5, np.linspace(-1, 1, 5) * 1e3, {}, {}))
+    text = parameter_text(g, rubber, upper, lower)
+    doc = tomllib.loads(text)
+    assert set(doc["upper_chamber"]) == {"preload", "stiffness_added", "stiffness_removed"}
+    path = tmp_path / "m.toml"
+    path.write_text(text)
+    m = load_mount(path)
+    law = make_upper_chamber_law(m.upper)
+    for q in (1000 * MM3, 50000 * MM3, 0.5):
+        assert law(q, 0.0) == pytest.approx(71.4 * PA_MM3 * q, rel=1e-9)
+    assert law(-5000 * MM3, 0.0) == pytest.approx(74.9 * PA_MM3 * -5000 * MM3, rel=1e-9)
+    half = text.replace("[upper_chamber]\n", '[upper_chamber]\ncontact_volume = "15000 mm^3"\n')
+    with pytest.raises(ParameterError, match=r"'contact_volume' without 'stiffness_added_contact': give both"):
+        check_parameter_text(half, where="x")
 
 
 def test_lower_fit_recovers_the_contact_law():
