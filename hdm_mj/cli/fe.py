@@ -30,7 +30,7 @@ def register(sub) -> None:
 
 def run_fe(args) -> int:
     from ..fe import load_geometry, require_fe
-    from ..fe.pipeline import stages
+    from ..fe.pipeline import stages, static_amplitude
     from ..fe.report import format_summary
     from ..workflows.fe import run_fe as fe_job
 
@@ -70,5 +70,6 @@ def run_fe(args) -> int:
     print(f"  total {run.wall_s:.1f} s")
     finish_output(out, run.files.values())
     if out is not None:
-        print(f"  next: hdm-mj static {out.path / 'mount.toml'} --amp 3")
+        amp = static_amplitude(float(run.identification.mount.deflection[-1]))  # inside the identified range
+        print(f"  next: hdm-mj static {out.path / 'mount.toml'} --amp {in_unit(amp, 'mm'):g}")
     return 0

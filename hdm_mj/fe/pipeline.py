@@ -20,7 +20,7 @@ from .geometry import Geometry
 from .fits import LowerFit, UpperFit, chamber_law, curve_law, fit_lower, fit_upper
 from .paramfile import check_copied_sections, check_parameter_text, parameter_text
 
-__all__ = ["Identification", "identify", "rig_check", "stages"]
+__all__ = ["Identification", "identify", "rig_check", "stages", "static_amplitude"]
 
 
 @dataclass
@@ -91,23 +91,36 @@ def identify(geometry: Geometry, *, size_factor: float = 1.0, progress=None, wit
     return ident
 
 
+def static_amplitude(stroke: float) -> float:
+    """Amplitude X1 (m) of the paper's static-stiffness measure (Fig. 14: 0 to 6 mm) inside an
+    identified range of ``stroke``: the rig's default 3 mm, or half the stroke when that is shorter
+    (the file's tables end at the stroke and the rig does not extrapolate)."""
+    from ..rig.static import DEFAULT_STATIC_AMPLITUDE
+
+    return min(DEFAULT_STATIC_AMPLITUDE, stroke / 2)
+
+
 def rig_check(ident: Identification) -> dict:
     """The identified file through the virtual rig's static test (what ``hdm-mj static`` runs).
 
     Over the whole stroke (X1 = stroke / 2), the rig's force on the loading half against the FE
     filled-mount curve at the FE deflections: ``max_deviation`` is the largest relative difference.
-    With the default X1 = 3 mm, ``stiffness`` is the static stiffness the rig reports (the paper's
-    Fig. 14 measure).
+    ``stiffness`` is the static stiffness the rig reports at X1 = ``stiffness_amplitude``
+    (:func:`static_amplitude`: the paper's Fig. 14 measure at 3 mm, or over the whole stroke when
+    it is shorter than 6 mm).
     """
     from ..mount import MountModel
     from ..rig import static_test
 
     model = MountModel(check_parameter_text(ident.parameter_text, where="identified parameter file"))
     x_fe, f_fe = ident.mount.deflection[1:], ident.mount.force[1:]
-    st = static_test(model, amplitude_m=float(ident.mount.deflection[-1]) / 2)
+    stroke = float(ident.mount.deflection[-1])
+    st = static_test(model, amplitude_m=stroke / 2)
     half = st.t <= st.t[-1] / 2
     f_rig = np.interp(x_fe, st.deflection[half], st.force[half])
     dev = np.abs(f_rig - f_fe) / np.abs(f_fe)
+    amp = static_amplitude(stroke)
+    measure = st if amp == stroke / 2 else static_test(model, amplitude_m=amp)
     return {"deflection": x_fe, "force_fe": f_fe, "force_rig": f_rig, "deviation": dev,
             "max_deviation": float(dev.max()), "at": float(x_fe[int(np.argmax(dev))]),
-            "stiffness": static_test(model).stiffness}
+            "stiffness": measure.stiffness, "stiffness_amplitude": amp}

@@ -73,27 +73,37 @@ def _row(label: str, values, fmt: str = "{:8.2f}") -> str:
 
 def format_summary(ident) -> str:
     """The identification's key numbers, the paper's beside them, the checks and the flags."""
+    from .pipeline import static_amplitude
+
     g, m, r, u = ident.geometry, ident.mount, ident.rubber, ident.upper_fit
-    six = m.deflection <= 6e-3 + 1e-12
-    k06 = float(np.polyfit(m.deflection[six], m.force[six], 1)[0])
+    # the paper's 0-6 mm measure, over the whole stroke when it is shorter (never beyond the FE range)
+    span = 2 * static_amplitude(float(m.deflection[-1]))
+    within = m.deflection <= span * (1 + 1e-9)
+    k06 = float(np.polyfit(m.deflection[within], m.force[within], 1)[0])
+    span_mm = f"{in_unit(span, 'mm'):g} mm"
     cells = " + ".join(f"{v} ({k})" for k, v in ident.cells.items())
     lines = [f"{g.name}: FE identification ({cells} quads)",
-             f"  static stiffness, filled, 0-6 mm   {in_unit(k06, 'N/mm'):8.2f} N/mm"
+             f"  static stiffness, filled, 0-{span_mm:7s}{in_unit(k06, 'N/mm'):8.2f} N/mm"
              f"   (paper {PAPER_STATIC_STIFFNESS} N/mm)"]
     if ident.rig is not None:
         lines.append(f"  static test of the identified file {in_unit(ident.rig['stiffness'], 'N/mm'):8.2f} N/mm")
     contact = "not within the stroke" if r.contact_deflection is None else f"{in_unit(r.contact_deflection, 'mm'):.2f} mm"
+    in_contact = (_row("added, decoupler in contact", in_unit(u.added_contact, "Pa/mm^3")) if u.has_contact_stage
+                  else f"    {'added, in contact':28s}  no contact stage")
+    v_top = min(float(c.volume.max()) for c in ident.upper_curves)
+    vb = (f"{in_unit(u.contact_volume, 'mm^3'):.0f} mm^3" if u.has_contact_stage
+          else f"none within {in_unit(v_top, 'mm^3'):.0f} mm^3 added")
     lines += [f"  spring meets the track body at     {contact}",
-              f"  piston area A_p at 0 / 6 mm        {in_unit(r.piston_area[0], 'mm^2'):.0f} / "
-              f"{in_unit(np.interp(6e-3, r.deflection, r.piston_area), 'mm^2'):.0f} mm^2",
+              f"  piston area A_p at 0 / {span_mm:12s}{in_unit(r.piston_area[0], 'mm^2'):.0f} / "
+              f"{in_unit(np.interp(span, r.deflection, r.piston_area), 'mm^2'):.0f} mm^2",
               "  upper chamber (Pa/mm^3), preload " + "".join(f"{p:8.0f}" for p in u.preload) + "  N",
               _row("added", in_unit(u.added, "Pa/mm^3")),
-              _row("added, decoupler in contact", in_unit(u.added_contact, "Pa/mm^3")),
+              in_contact,
               _row("removed", in_unit(u.removed, "Pa/mm^3")),
               "    (paper, Table 2: added " + " / ".join(f"{v:g}" for v in PAPER_TABLE_2["added"]) + ", in contact "
               + " / ".join(f"{v:g}" for v in PAPER_TABLE_2["added_contact"]) + ", removed "
               + " / ".join(f"{v:g}" for v in PAPER_TABLE_2["removed"]) + ")",
-              f"  decoupler contact volume           {in_unit(u.contact_volume, 'mm^3'):.0f} mm^3 (paper 15000)",
+              f"  decoupler contact volume           {vb} (paper 15000)",
               f"  fit residual (RMS / max pressure)  upper {in_unit(u.rms.max(), '%'):.1f} %"]
     if ident.lower_fit is not None:
         c = ident.lower_fit.chamber
