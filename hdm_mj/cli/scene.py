@@ -129,28 +129,83 @@ def run_modes(args) -> int:
 
 
 def format_equilibrium(scene) -> str:
-    """The static equilibrium in engineering units: joint positions, HDM loads, drive holds."""
+    """The static equilibrium in engineering units: each joint's motion from the design pose (free and
+    ball joints included), every mount's load (world components and along each of its axes, with the
+    deflection), the total the mounts carry, drive holds."""
     import mujoco
+    import numpy as np
 
+    from ..mj.geometry import site_forces
     from ..units import in_unit
 
     m, eq = scene.model, scene.equilibrium
     lines = [f"{scene.path}: static equilibrium under gravity, fluid at rest (largest residual acceleration "
              f"{eq.residual:.2g})"]
+    joint = mujoco.mjtJoint
     for j in range(m.njnt):
         name = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, j) or f"joint{j}"
         a = int(m.jnt_qposadr[j])
         t = int(m.jnt_type[j])
-        if t == int(mujoco.mjtJoint.mjJNT_SLIDE):
+        if t == int(joint.mjJNT_SLIDE):
             lines.append(f"  {name:<14} {in_unit(eq.qpos[a] - m.qpos0[a], 'mm'):10.4f} mm from the design position")
-        elif t == int(mujoco.mjtJoint.mjJNT_HINGE):
+        elif t == int(joint.mjJNT_HINGE):
             lines.append(f"  {name:<14} {in_unit(eq.qpos[a] - m.qpos0[a], 'deg'):10.4f} deg from the design position")
+        else:
+            moved = ""
+            q = a
+            if t == int(joint.mjJNT_FREE):
+                dx = in_unit(eq.qpos[a:a + 3] - m.qpos0[a:a + 3], "mm")
+                moved = f"moved {dx[0]:.4f}, {dx[1]:.4f}, {dx[2]:.4f} mm (world x, y, z), "
+                q = a + 3
+            rot = np.zeros(3)
+            mujoco.mju_subQuat(rot, eq.qpos[q:q + 4], m.qpos0[q:q + 4])
+            r = in_unit(rot, "deg")
+            lines.append(f"  {name:<14} {moved}rotated {r[0]:.4f}, {r[1]:.4f}, {r[2]:.4f} deg (about the body's x, "
+                         f"y, z) from the design pose")
+    d = scene.data_at_equilibrium()
+    sites = scene.mount_sites()
+    if sites:
+        F = site_forces(m, d, sites)
+        roles = {}
+        for b in scene.mounts:
+            roles[b.actuator_id] = f"HDM {b.actuator} ({b.model.name})"
+        for b in scene.rubber_mounts.values():
+            for i, n, ax in zip(b.actuator_ids, b.actuator_names, b.axes):
+                roles[i] = f"rubber {n} ({b.name}, {ax})"
+        preload = {b.actuator_id: eq.preloads[b.name] for b in scene.mounts}
+        lines.append("  mount loads: force on the mounted body, world axes (the base takes the opposite)")
+        for s, f in zip(sites, F):
+            lines.append(f"    {s.name:<12} {f[0]:9.2f} {f[1]:9.2f} {f[2]:9.2f} N (|F| {np.linalg.norm(f):.2f} N)")
+            for i in s.actuators:
+                along = f"static load {preload[i]:9.2f} N" if i in preload else \
+                    f"force {float(d.actuator_force[i]):9.2f} N"
+                lines.append(f"      {roles.get(i, mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_ACTUATOR, i)):<30} {along} "
+                             f"along its axis, deflection {in_unit(float(d.actuator_length[i]), 'mm'):.4f} mm")
+        total = F.sum(axis=0)
+        weight = float(np.linalg.norm(m.opt.gravity)) * _carried_mass(scene)
+        lines.append(f"    {'total':<12} {total[0]:9.2f} {total[1]:9.2f} {total[2]:9.2f} N (the bodies free to move "
+                     f"weigh {weight:.2f} N)")
+    on_sites = {i for s in sites for i in s.actuators}
     for b in scene.mounts:
-        lines.append(f"  HDM {b.actuator:<10} static load {eq.preloads[b.name]:9.2f} N, deflection "
-                     f"{in_unit(scene.data_at_equilibrium().actuator_length[b.actuator_id], 'mm'):.4f} mm")
+        if b.actuator_id not in on_sites:  # a mount on a joint transmission
+            lines.append(f"  HDM {b.actuator:<10} static load {eq.preloads[b.name]:9.2f} N, deflection "
+                         f"{in_unit(float(d.actuator_length[b.actuator_id]), 'mm'):.4f} mm")
     for b in scene.drives.values():
         lines.append(f"  drive {b.actuator:<8} holds {eq.holds[b.name]:9.2f} N besides the weight")
     return "\n".join(lines)
+
+
+def _carried_mass(scene) -> float:
+    """Mass of the bodies that move on the scene's free DOFs (with what is welded to them)."""
+    m = scene.model
+    free = {int(m.dof_bodyid[v]) for v in scene.free_dofs()}
+    total = 0.0
+    for b in range(1, m.nbody):
+        a = b
+        while a > 0 and int(m.body_jntnum[a]) == 0:
+            a = int(m.body_parentid[a])
+        total += float(m.body_mass[b]) if a in free else 0.0
+    return total
 
 
 def run_equilibrium(args) -> int:

@@ -16,7 +16,7 @@ import numpy as np
 from . import plugin as P
 from .instances import ATTRIBUTES, DRIVE, FORCE, HDM, PLUGIN_NAMES, RUBBER, ModelView, prepare
 
-__all__ = ["PluginBinding", "MountBinding", "RubberBinding", "DriveBinding", "ForceBinding", "Bindings", "bind",
+__all__ = ["PluginBinding", "MountBinding", "RubberBinding", "DriveBinding", "ForceBinding", "Bindings", "bind", "mount_actuators",
            "instance_config"]
 
 
@@ -112,7 +112,7 @@ class DriveBinding(PluginBinding):
 
 @dataclass
 class ForceBinding(PluginBinding):
-    joint: int = -1
+    joint: int = -1  # -1 where it acts through a site
     rotational: bool = False
 
 
@@ -146,6 +146,11 @@ def _plugin_of_slot(slot: int) -> str | None:
     return None
 
 
+def mount_actuators(bindings: Bindings) -> dict[str, list[int]]:
+    """Each mount instance (HDM and rubber) by name, with its actuators."""
+    return {b.name: list(b.actuator_ids) for b in (*bindings.mounts, *bindings.rubber.values())}
+
+
 def bind(model: mujoco.MjModel, data: mujoco.MjData) -> Bindings:
     """Every hdm-mj plugin instance of ``model``; parameters are read from ``data`` by default."""
     out = Bindings()
@@ -171,7 +176,5 @@ def bind(model: mujoco.MjModel, data: mujoco.MjData) -> Bindings:
             out.drives[names[0]] = DriveBinding(**common, joint=j, dof=int(model.jnt_dofadr[j]),
                                                 qpos_adr=int(model.jnt_qposadr[j]))
         elif plugin == FORCE:
-            j = setup.joint
-            out.forces[names[0]] = ForceBinding(**common, joint=j,
-                                                rotational=int(model.jnt_type[j]) == int(mujoco.mjtJoint.mjJNT_HINGE))
+            out.forces[names[0]] = ForceBinding(**common, joint=setup.joint, rotational=setup.notes["unit"] == "N*m")
     return out

@@ -17,6 +17,14 @@ Config attributes (values with units are read by pint; a bare number is SI)::
                        hold (the static force besides the weight, N; written by ``hdm-mj equilibrium``)
     hdm_mj.force       amplitude ("156 N m" on a hinge, N on a slide), frequency (0: a step), start ("0.1 s")
 
+A force acts on a slide or hinge joint (gear 1), or on any body through MuJoCo's own transmissions
+with a gear 6-vector: a site on the body (``site="crank" gear="0 0 0 1 0 0"``: a torque about the
+site's x axis, applied at the site; ``gear="0 0 1 0 0 0"`` a force along its z axis), or the body's
+free (or ball) joint (``joint="free" gear="0 0 0 1 0 0"``: MuJoCo's free-joint DOFs, translations
+in the world frame, rotations about the body's own axes). The amplitude is a force (N) when the
+gear has only force components and a torque (N m) when it has only torque components; a gear
+that mixes both is refused (its amplitude would have no one unit: use two actuators).
+
 ``refsite`` names the mount's base site: MuJoCo 4's MJCF schema refuses ``refsite`` on a
 ``<plugin>`` actuator, so the scene gives it here and :func:`hdm_mj.mj.scene_spec` sets it on the
 actuator through MjSpec (the documented thin step).
@@ -33,7 +41,7 @@ import numpy as np
 from ..errors import ParameterError
 from . import blocks as B
 
-__all__ = ["PluginError", "InstanceSetup", "ModelView", "ATTRIBUTES", "PLUGIN_NAMES", "PARAMS", "prepare",
+__all__ = ["PluginError", "InstanceSetup", "ModelView", "ATTRIBUTES", "PLUGIN_NAMES", "PARAMS", "prepare", "force_unit",
            "HDM", "RUBBER", "DRIVE", "FORCE"]
 
 HDM, RUBBER, DRIVE, FORCE, PLUGIN_NAMES = B.HDM, B.RUBBER, B.DRIVE, B.FORCE, B.PLUGIN_NAMES
@@ -47,6 +55,7 @@ PARAMS = {HDM: B.HDM_PARAMS, RUBBER: B.RUBBER_PARAMS, DRIVE: B.DRIVE_PARAMS, FOR
 DEFAULT_SERVO_HZ = 50.0
 
 _SLIDE, _HINGE = int(mujoco.mjtJoint.mjJNT_SLIDE), int(mujoco.mjtJoint.mjJNT_HINGE)
+_BALL, _FREE = int(mujoco.mjtJoint.mjJNT_BALL), int(mujoco.mjtJoint.mjJNT_FREE)
 _TRN_JOINT, _TRN_SITE = int(mujoco.mjtTrn.mjTRN_JOINT), int(mujoco.mjtTrn.mjTRN_SITE)
 _RK4 = int(mujoco.mjtIntegrator.mjINT_RK4)
 _FIRST_ORDER = {int(mujoco.mjtIntegrator.mjINT_EULER): "Euler", int(mujoco.mjtIntegrator.mjINT_IMPLICITFAST): "implicitfast"}
@@ -170,6 +179,16 @@ def _mount_transmission(view: ModelView, i: int, cfg: dict, where: str) -> None:
     if refsite and view.id(mujoco.mjtObj.mjOBJ_SITE, refsite) != ref:
         raise PluginError(f"{where}: config 'refsite' = '{refsite}' but the actuator's refsite is "
                           f"'{view.name(mujoco.mjtObj.mjOBJ_SITE, ref)}'")
+    site = int(view.array("actuator_trnid")[i, 0])
+    site_name, ref_name = view.name(mujoco.mjtObj.mjOBJ_SITE, site), view.name(mujoco.mjtObj.mjOBJ_SITE, ref)
+    if site == ref:
+        raise PluginError(f"{where}: config 'refsite' = '{ref_name}' is the actuator's own site: a mount acts between "
+                          f"a site on the mounted body (site=) and a base site on the other body (refsite)")
+    body = view.array("site_bodyid")
+    if int(body[site]) == int(body[ref]):
+        raise PluginError(f"{where}: site '{site_name}' and refsite '{ref_name}' are both on body "
+                          f"'{view.name(mujoco.mjtObj.mjOBJ_BODY, int(body[site]))}': a mount acts between two bodies "
+                          f"(the base site belongs on the body the mount stands on)")
 
 
 def _check_integrator(view: ModelView, i: int, where: str) -> None:
@@ -288,18 +307,48 @@ def prepare_drive(view: ModelView, instance: int, cfg: dict, where: str, *, kind
     return InstanceSetup(DRIVE, instance, [i], p, kind_for(None), joint=j)
 
 
+def force_unit(view: ModelView, i: int, where: str) -> tuple[str, int]:
+    """(unit of the amplitude, joint or -1) of force actuator ``i``: see the module text."""
+    trn = int(view.array("actuator_trntype")[i])
+    gear = [float(g) for g in view.array("actuator_gear")[i]]
+    j = -1
+    if trn == _TRN_JOINT:
+        j = int(view.array("actuator_trnid")[i, 0])
+        jtype = int(view.array("jnt_type")[j])
+        if jtype in (_SLIDE, _HINGE):
+            return ("N*m" if jtype == _HINGE else "N"), j
+        if jtype == _BALL:
+            return "N*m", j
+    elif trn == _TRN_SITE:
+        if int(view.array("actuator_trnid")[i, 1]) >= 0:
+            raise PluginError(f"{where}: a force acts at its site alone: remove refsite (a site + refsite pair is a "
+                              f"mount's transmission)")
+    else:
+        raise PluginError(f"{where}: a force acts on a slide or hinge joint (joint=\"...\"), or on any body through "
+                          f"a site on it or its free joint with a gear 6-vector (site=\"...\" gear=\"0 0 0 1 0 0\": "
+                          f"a torque about the site's x axis)")
+    force, torque = any(gear[:3]), any(gear[3:])
+    if force == torque:
+        what = "no component" if not force else "both force and torque components"
+        raise PluginError(f"{where}: gear {gear} has {what}: give either a force direction (gear=\"0 0 1 0 0 0\", "
+                          f"amplitude in N) or a torque axis (gear=\"0 0 0 1 0 0\", amplitude in N m); for both, use "
+                          f"two actuators")
+    return ("N" if force else "N*m"), j
+
+
 def prepare_force(view: ModelView, instance: int, cfg: dict, where: str, *, kind_for) -> InstanceSetup:
     i = _single_actuator(view, instance, where)
     where = f"{where} (actuator '{view.name(mujoco.mjtObj.mjOBJ_ACTUATOR, i)}')"
-    j = _joint_of(view, i, where, kinds=(_SLIDE, _HINGE))
-    unit = "N*m" if int(view.array("jnt_type")[j]) == _HINGE else "N"
+    unit, j = force_unit(view, i, where)
     p = np.zeros((), B.FORCE_PARAMS)
     p["amplitude"] = _quantity(cfg, "amplitude", unit, where, default=0.0)
     p["frequency"] = _quantity(cfg, "frequency", "Hz", where, default=0.0)
     p["start"] = _quantity(cfg, "start", "s", where, default=0.0)
     if p["frequency"] < 0:
         raise PluginError(f"{where}: frequency {p['frequency']:g} Hz must be >= 0 (0: a step)")
-    return InstanceSetup(FORCE, instance, [i], p, kind_for(None), joint=j)
+    setup = InstanceSetup(FORCE, instance, [i], p, kind_for(None), joint=j)
+    setup.notes["unit"] = unit
+    return setup
 
 
 _PREPARE = {HDM: prepare_hdm, RUBBER: prepare_rubber, DRIVE: prepare_drive, FORCE: prepare_force}

@@ -113,7 +113,7 @@ MODEL_ARRAYS = {
     "actuator_plugin": "nu", "actuator_actadr": "nu", "actuator_actnum": "nu", "actuator_trntype": "nu",
     "actuator_trnid": "nu", "actuator_gear": "nu", "actuator_actearly": "nu", "actuator_dyntype": "nu",
     "jnt_bodyid": "njnt", "jnt_type": "njnt", "jnt_qposadr": "njnt", "body_subtreemass": "nbody", "qpos0": "nq",
-    "plugin": "nplugin",
+    "plugin": "nplugin", "site_bodyid": "nsite",
 }
 MODEL_SIZES = ("nq", "nv", "nu", "na", "njnt", "nbody", "nsite", "nplugin")
 #: mjData arrays the compiled callbacks read or write

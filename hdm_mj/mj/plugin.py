@@ -33,11 +33,13 @@ import logging
 import re
 import threading
 import weakref
+from contextlib import contextmanager
 from dataclasses import dataclass
 
 import mujoco
 import numpy as np
 
+from ..errors import ParameterError
 from . import blocks as B
 from . import kinds
 from .instances import ATTRIBUTES, DRIVE, FORCE, HDM, PARAMS, PLUGIN_NAMES, RUBBER, InstanceSetup, ModelView, \
@@ -45,7 +47,7 @@ from .instances import ATTRIBUTES, DRIVE, FORCE, HDM, PARAMS, PLUGIN_NAMES, RUBB
 from .layout import Layout, LayoutError, build_layout, check_layout
 
 __all__ = ["register", "registration", "make_data", "Registration", "reference_name", "instance_block",
-           "last_init_error", "PluginError"]
+           "last_init_error", "errors_carried", "PluginError"]
 
 log = logging.getLogger("hdm_mj.mj")
 REFERENCE_SUFFIX = ".reference"
@@ -148,10 +150,23 @@ def _config(m_addr: int, instance: int, attributes) -> dict[str, str]:
 
 
 def _init_failed(plugin: str, exc: BaseException) -> int:
-    msg = str(exc) if isinstance(exc, PluginError) else f"{plugin}: init failed: {type(exc).__name__}: {exc}"
+    msg = str(exc) if isinstance(exc, ParameterError) else f"{plugin}: init failed: {type(exc).__name__}: {exc}"
     _local.error = msg
-    log.error(msg)
+    if not getattr(_local, "carried", False):  # else the caller raises it: printing it here would say it twice
+        log.error(msg)
     return -1
+
+
+@contextmanager
+def errors_carried():
+    """Plugin ``init`` failures in this block are raised by the caller (with :func:`last_init_error`),
+    not logged: MuJoCo's own exception says only ``plugin->init failed for plugin id N``."""
+    before = getattr(_local, "carried", False)
+    _local.carried, _local.error = True, None
+    try:
+        yield
+    finally:
+        _local.carried = before
 
 
 # -- fast path ------------------------------------------------------------------------------
@@ -326,7 +341,10 @@ def make_data(model: mujoco.MjModel) -> mujoco.MjData:
     """
     _local.pending = []
     try:
-        d = mujoco.MjData(model)
+        with errors_carried():
+            d = mujoco.MjData(model)
+    except ValueError as exc:
+        raise PluginError(last_init_error() or str(exc)) from None
     finally:
         entries, _local.pending = _local.pending, None
     if not entries:

@@ -24,10 +24,12 @@ import numpy as np
 from ..errors import ParameterError
 from . import equilibrium as E
 from . import simulation as S
-from .bindings import Bindings, DriveBinding, ForceBinding, MountBinding, PluginBinding, RubberBinding, bind
+from .bindings import Bindings, DriveBinding, ForceBinding, MountBinding, PluginBinding, RubberBinding, bind, \
+    mount_actuators
 from .geometry import MountSite, geometry, mount_sites
 from .instances import DRIVE, FORCE, HDM
 from .plugin import make_data
+from .rules import check_design_gaps, check_timestep, timestep_advice
 from .simulation import SimulationResult
 from .spec import SceneError, compile_spec, hdm_instances, scene_spec
 from ..units import accepts_quantities, to_si
@@ -62,12 +64,17 @@ class Scene:
                 inst.config = {**inst.config, "preload": "0 N"}  # provisional: the solve below sets it
         first = compile_spec(self.spec, self.path)
         scratch = make_data(first)
-        self.equilibrium = E.solve_equilibrium(first, scratch, bind(first, scratch), str(self.path))
+        first_bindings = bind(first, scratch)
+        check_design_gaps(first, scratch, mount_actuators(first_bindings), str(self.path))
+        self.equilibrium = E.solve_equilibrium(first, scratch, first_bindings, str(self.path))
         self._check_stored(first)
         E.store_in_spec(self.spec, self.equilibrium)
         self.model = compile_spec(self.spec, self.path)
         self.data = make_data(self.model)
         self.bindings: Bindings = bind(self.model, self.data)
+        #: the timestep rule for each HDM at its static load (:mod:`.rules`); warned about when broken
+        self.timestep_advice = timestep_advice(self.model, self.mounts, self.equilibrium.preloads)
+        check_timestep(self.model, self.timestep_advice, str(self.path))
         self._sites = mount_sites(self.model, [i for i in range(self.model.nu) if self.actuator_role(i) in ("hdm", "rubber")])
         self._overrides: dict[str, dict[str, float]] = {}  # set_drive etc.: cleared by select_excitation
         self._solved: dict[str, dict[str, float]] = {}  # preloads and holds of a re-solved equilibrium: kept
@@ -193,8 +200,11 @@ class Scene:
         return roles.get(int(i), "other")
 
     def actuator_rotational(self, i: int) -> bool:
-        """Whether actuator ``i`` acts on a hinge (its length in rad, its force in N m)."""
+        """Whether actuator ``i`` acts on a hinge, or is a torque source (its length in rad, its force in N m)."""
         m = self.model
+        for b in self.forces.values():
+            if b.actuator_ids[0] == i:
+                return b.rotational
         return int(m.actuator_trntype[i]) == int(mujoco.mjtTrn.mjTRN_JOINT) and \
             int(m.jnt_type[m.actuator_trnid[i, 0]]) == int(mujoco.mjtJoint.mjJNT_HINGE)
 

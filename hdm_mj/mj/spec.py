@@ -178,8 +178,7 @@ def compiling():
 
 def compile_spec(spec: mujoco.MjSpec, path) -> mujoco.MjModel:
     """``spec.compile()`` with MuJoCo's and the plugins' errors as :class:`SceneError` naming ``path``."""
-    P._local.error = None
-    with compiling():
+    with compiling(), P.errors_carried():
         try:
             return spec.compile()
         except ValueError as exc:
@@ -197,12 +196,30 @@ def _plugin_error_behind(spec: mujoco.MjSpec) -> str | None:
         key.act = []
     P._local.error = None
     try:
-        P.make_data(trial.compile())
+        with P.errors_carried():
+            P.make_data(trial.compile())
     except Exception:  # noqa: BLE001 - only the plugin's own message is of use here
         return P.last_init_error()
     return None
 
 
 def compile_model(path, *, eval_path: str = "fast") -> mujoco.MjModel:
-    """The scene compiled by MuJoCo through :func:`scene_spec` (no equilibrium solve: the file's own)."""
-    return compile_spec(scene_spec(path, eval_path=eval_path), path)
+    """The scene compiled by MuJoCo through :func:`scene_spec` (no equilibrium solve: the file's own).
+
+    Use it in place of ``mujoco.MjModel.from_xml_path``: MuJoCo's exception for a plugin whose config
+    is wrong says only ``plugin->init failed for plugin id N`` (the plugin's explanation goes to the
+    ``hdm_mj.mj`` logger, stderr by default); this one raises :class:`SceneError` with the
+    explanation, and also refuses a mount whose two sites do not coincide at the design pose
+    (:mod:`.rules`).
+    """
+    from .bindings import bind, mount_actuators
+    from .rules import check_design_gaps
+
+    model = compile_spec(scene_spec(path, eval_path=eval_path), path)
+    with P.errors_carried():
+        try:
+            data = P.make_data(model)
+        except P.PluginError as exc:
+            raise SceneError(f"{path}: {exc}") from None
+    check_design_gaps(model, data, mount_actuators(bind(model, data)), str(path))
+    return model
