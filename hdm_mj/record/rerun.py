@@ -18,7 +18,8 @@ from .metadata import new_run_id
 from .outputs import temporary_path
 
 __all__ = ["write_simulation_rrd", "SimulationRecording", "RecordingLayout", "write_dynamic_test_rrd", "MOUNT_SERIES",
-           "CAVITATION_SERIES", "new_run_id", "recording_strides", "COLOURS", "TINY_RELATIVE", "TINY_FLOOR"]
+           "CAVITATION_SERIES", "new_run_id", "recording_strides", "COLOURS", "TINY_RELATIVE", "TINY_FLOOR",
+           "RecordedSeries", "read_recording", "recording_dataframe"]
 
 #: per-mount quantity -> (entity leaf, series names, unit (from SI through hdm_mj.units), panel)
 MOUNT_SERIES = {
@@ -159,7 +160,9 @@ class RecordingLayout:
     actuator -> its local axis (``x``, ``y``, ``z``: the colour of its series); ``body``: the
     mounted body, ``cg`` its centre of gravity and ``tra`` its torque roll axis (both in the body
     frame, m and a unit vector), drawn in the 3D view; ``runs``: label of each run by entity prefix
-    (``""`` the scene as it is, ``"rubber"`` an overlaid comparison run).
+    (``""`` the scene as it is, ``"rubber"`` an overlaid comparison run). Series are named by the
+    mount's kind (``HDM m1_hdm force [N]``, ``rubber m1_x [N]``); a comparison run's series start
+    with its label (``rubber run: ...``); the scene's own run is not named by its label.
     """
 
     sites: dict[str, list[str]] = field(default_factory=dict)
@@ -168,6 +171,11 @@ class RecordingLayout:
     cg: np.ndarray | None = None
     tra: np.ndarray | None = None
     runs: dict[str, str] = field(default_factory=lambda: {"": "HDM"})
+
+
+def _names(label: str, names) -> list[str]:
+    """Series names, after a comparison run's label where there is one."""
+    return [f"{label} {n}" if label else n for n in names]
 
 
 def _pale(colour, prefix: str):
@@ -283,7 +291,8 @@ class SimulationRecording:
         if self._rec is None:
             self._open(result)
         p = f"{prefix}/" if prefix else ""
-        label = self.layout.runs.get(prefix, prefix)
+        # the run's own series are named by mount kind; a comparison run's carry its label first
+        label = f"{self.layout.runs.get(prefix, prefix)} run:" if prefix else ""
         n = len(result.time)
         done = self._records.get(prefix, 0)
         sel = np.flatnonzero((done + np.arange(n)) % self.stride == 0)
@@ -294,12 +303,12 @@ class SimulationRecording:
         self._actuator_series(result, p, prefix, label, steps, tns, sel)
         for k, (site, F) in enumerate(result.site_forces.items()):
             self._series(f"{p}base_force/{site}", "base_force", "N", steps, tns, np.asarray(F)[sel],
-                         [f"{label} {site} F{a} [N]" for a in "xyz"], [_pale(COLOURS[a], prefix) for a in "xyz"])
+                         _names(label, [f"{site} F{a} [N]" for a in "xyz"]), [_pale(COLOURS[a], prefix) for a in "xyz"])
         moved = motion(result.qpos[sel]) if motion is not None else None
         for key, unit in (("cg", "mm"), ("rotation", "deg")):
             if moved is not None and key in moved:
                 self._series(f"{p}body/{key}", f"body_{key}", unit, steps, tns, np.asarray(moved[key]),
-                             [f"{label} {key} {a} [{unit}]" for a in "xyz"], [_pale(COLOURS[a], prefix) for a in "xyz"])
+                             _names(label, [f"body {key} {a} [{unit}]" for a in "xyz"]), [_pale(COLOURS[a], prefix) for a in "xyz"])
         if not prefix and result.poses is not None and len(result.poses["step"]):
             _poses(self._rec, result.poses, self.arrow_scale)
         self._rec.flush()  # to the file now: memory stays flat in the run's length
@@ -319,12 +328,13 @@ class SimulationRecording:
                     ("volume", np.column_stack([r["v_upper"], r["v_lower"]]), [up, low])):
                 leaf, names, unit, _ = MOUNT_SERIES[key]
                 self._series(f"{p}mount/{name}/{leaf}", key, unit, steps, tns, in_unit(np.asarray(values)[sel], unit),
-                             [f"{label} {name} {n}" for n in names], colours)
+                             _names(label, [f"HDM {name} {n}" for n in names]), colours)
             for key, values in _cavitation_series(r):
                 leaf, names, unit, _ = CAVITATION_SERIES[key]
                 self._series(f"{p}mount/{name}/{leaf}", key, unit, steps, tns, in_unit(np.asarray(values)[sel], unit),
-                             [f"{label} {name} {n}" for n in names], [up])
-            self._loop(f"{p}loops/{name}", f"{label} {name}", r["deflection"][sel], r["force"][sel], c, steps, tns)
+                             _names(label, [f"HDM {name} {n}" for n in names]), [up])
+            self._loop(f"{p}loops/{name}", _names(label, [f"HDM {name}"])[0], r["deflection"][sel], r["force"][sel], c,
+                       steps, tns)
 
     def _loop(self, entity: str, label: str, deflection, force, colour, steps, tns) -> None:
         """One chunk's force-deflection loop as a 2D line strip at the chunk's last time."""
@@ -347,22 +357,25 @@ class SimulationRecording:
                 self._excitations[f"excitation/{name}/position"] = "drive"
                 self._series(f"{p}excitation/{name}/position", "drive", unit, steps, tns,
                              r["length"][sel] if rot else in_unit(r["length"][sel], "mm"),
-                             [f"{label} {name} position [{unit}]"], [_pale(COLOURS["signal"], prefix)])
+                             _names(label, [f"drive {name} position [{unit}]"]), [_pale(COLOURS["signal"], prefix)])
             elif role == "force":
                 unit = "N m" if rot else "N"
                 self._excitations[f"excitation/{name}/signal"] = "force"
                 self._series(f"{p}excitation/{name}/signal", "excitation", unit, steps, tns, r["force"][sel],
-                             [f"{label} {name} {'torque' if rot else 'force'} [{unit}]"], [_pale(COLOURS["signal"], prefix)])
+                             _names(label, [f"{name} {'torque' if rot else 'force'} [{unit}]"]),
+                             [_pale(COLOURS["signal"], prefix)])
             else:
                 c = _pale(COLOURS[self.layout.axis.get(name, "z")], prefix)
                 f_unit, d_unit = ("N m", "rad") if rot else ("N", "mm")
+                kind = "rubber" if role == "rubber" else "actuator"
                 self._series(f"{p}mount/{name}/force", "force", f_unit, steps, tns, r["force"][sel],
-                             [f"{label} {name} [{f_unit}]"], [c])
+                             _names(label, [f"{kind} {name} {'torque' if rot else 'force'} [{f_unit}]"]), [c])
                 self._series(f"{p}mount/{name}/deflection", "deflection", d_unit, steps, tns,
                              r["length"][sel] if rot else in_unit(r["length"][sel], "mm"),
-                             [f"{label} {name} deflection [{d_unit}]"], [c])
+                             _names(label, [f"{kind} {name} deflection [{d_unit}]"]), [c])
                 if name in self._hdms:  # an HDM's stand-in in a comparison run: its loop beside the HDM's
-                    self._loop(f"{p}loops/{name}", f"{label} {name}", r["length"][sel], r["force"][sel], c, steps, tns)
+                    self._loop(f"{p}loops/{name}", _names(label, [f"{kind} {name}"])[0], r["length"][sel],
+                               r["force"][sel], c, steps, tns)
 
     def close(self) -> Path:
         self._rec.send_blueprint(self.blueprint(), make_active=True, make_default=True)
@@ -495,3 +508,87 @@ def recording_strides(timestep: float) -> tuple[int, int]:
     """(pose_every, series_every) in steps for a scene recording: poses at about 30 frames per
     simulated second, series at 2 kHz or more (every step when the timestep is coarser)."""
     return max(1, round(1.0 / (30.0 * timestep))), max(1, int(1.0 / (2000.0 * timestep)))
+
+
+# -- reading a recording back -----------------------------------------------------------------
+
+@dataclass
+class RecordedSeries:
+    """One time-series entity of a recording: ``values[:, k]`` is the series ``names[k]`` (its unit
+    in the name, as the viewer shows it) at ``step`` and ``time_s``."""
+
+    entity: str
+    step: np.ndarray  # int64
+    time_s: np.ndarray
+    values: np.ndarray  # (n, k)
+    names: list[str]
+
+
+def read_recording(path, entities=None) -> dict[str, RecordedSeries]:
+    """The time series of an hdm-mj recording (``simulate``'s ``run.rrd``), by entity path.
+
+    Read with rerun's own reader (``rerun.chunk.RrdReader``, the dataframe layer of rerun-sdk
+    0.41): every entity that holds ``Scalars`` (``/mount/m1_hdm/force``, ``/base_force/m1_top``,
+    ``/rubber/mount/m1_hdm/force``, ...; see :class:`SimulationRecording`), in step order, values in
+    the recording's units (mm, kPa, N...). ``entities`` (an iterable of paths) keeps only those.
+    A file that is missing or not a recording raises :class:`~hdm_mj.errors.ParameterError`.
+    """
+    from rerun.chunk import RrdReader
+
+    from ..errors import ParameterError
+
+    path = Path(path)
+    if not path.is_file():
+        raise ParameterError(f"recording '{path}': no such file")
+    try:
+        stream = RrdReader(str(path)).stream()
+        chunks = stream.to_chunks()
+    except (ValueError, OSError, RuntimeError) as exc:
+        raise ParameterError(f"recording '{path}': not a rerun recording ({exc})") from None
+    wanted = None if entities is None else {e if e.startswith("/") else "/" + e for e in entities}
+    parts: dict[str, list] = {}
+    names: dict[str, list[str]] = {}
+    for c in chunks:
+        e = c.entity_path
+        if wanted is not None and e not in wanted:
+            continue
+        rb = c.to_record_batch()
+        cols = rb.schema.names
+        if c.is_static and "SeriesLines:names" in cols:
+            value = rb.column("SeriesLines:names").to_pylist()[-1]
+            names[e] = list(value) if value is not None else []
+        elif not c.is_static and "Scalars:scalars" in cols:
+            parts.setdefault(e, []).append((np.asarray(rb.column("step").to_pylist(), dtype=np.int64),
+                                            np.asarray(rb.column("sim_time").cast("int64").to_pylist(), dtype=np.int64),
+                                            np.array(rb.column("Scalars:scalars").to_pylist(), dtype=float)))
+    out = {}
+    for e, pieces in parts.items():
+        step = np.concatenate([p[0] for p in pieces])
+        order = np.argsort(step, kind="stable")
+        values = np.concatenate([p[2].reshape(len(p[0]), -1) for p in pieces])[order]
+        out[e] = RecordedSeries(e, step[order], np.concatenate([p[1] for p in pieces])[order] * 1e-9, values,
+                                names.get(e) or [f"{e}[{k}]" for k in range(values.shape[1])])
+    if wanted is not None and wanted - set(out):
+        raise ParameterError(f"recording '{path}': no time series {', '.join(sorted(wanted - set(out)))} (it has "
+                             f"{len(out)}: {', '.join(sorted(parts)[:6])}{', ...' if len(parts) > 6 else ''})")
+    return out
+
+
+def recording_dataframe(path, entities=None):
+    """:func:`read_recording` as one ``pandas.DataFrame`` indexed by ``step``: a ``sim_time_s``
+    column and one column per series, named ``<entity>:<series name>`` (e.g.
+    ``/mount/m1_hdm/force:HDM m1_hdm force [N]``); needs the ``[data]`` extra."""
+    from ..frames import require_extra
+
+    pd = require_extra("pandas")
+    frames = []
+    times = {}
+    for e, s in read_recording(path, entities).items():
+        frames.append(pd.DataFrame(s.values, index=pd.Index(s.step, name="step"),
+                                   columns=[f"{e}:{n}" for n in s.names]))
+        times.update(zip(s.step.tolist(), s.time_s.tolist()))
+    if not frames:
+        return pd.DataFrame(index=pd.Index([], name="step", dtype="int64"), columns=["sim_time_s"])
+    df = pd.concat(frames, axis=1).sort_index()
+    df.insert(0, "sim_time_s", [times[k] for k in df.index])
+    return df
