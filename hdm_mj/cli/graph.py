@@ -55,6 +55,9 @@ def run(args) -> int:
     print(compiled.describe())
     if args.source:
         print("\ngenerated source:\n" + compiled.source)
+    if args.model not in EXAMPLES:  # what a scene's <plugin> actuator for this mount must declare
+        print(f"\nMuJoCo: actdim = {compiled.n_states} (the mount's states: <plugin plugin=\"hdm_mj.hydromount\" "
+              f"... actdim=\"{compiled.n_states}\"/>)")
     return 0
 
 

@@ -232,3 +232,62 @@ def test_harmonic_recording_holds_the_rig_histories(tmp_path, lumped_path):
     np.testing.assert_array_equal(force[:, 0], d.outputs["force"])
     assert subprocess.run([RERUN, "rrd", "verify", str(tmp_path / "harmonic.rrd")], capture_output=True).returncode == 0
     assert main(["harmonic", lumped_path, "--freq", "12", "--rerun"]) == 2  # needs --out
+
+
+def test_series_are_named_by_mount_kind_not_all_hdm(tmp_path):
+    """Rubber axes, drives and base forces were all labelled 'HDM ...' (the run's label) on a59f36f.
+    Reference: the kinds given in the result's roles; the comparison run carries its own label."""
+    from hdm_mj.record.rerun import RecordingLayout, SimulationRecording, read_recording
+    from tests.record.synthetic import simulation_result
+
+    res = simulation_result()
+    n = len(res.time)
+    wave = np.sin(60 * np.pi * res.time)
+    res.actuators = {"m2_z": {"length": 1e-4 * wave, "velocity": np.zeros(n), "force": 300 + 50 * wave},
+                     "shaker": {"length": 1e-4 * wave, "velocity": np.zeros(n), "force": np.zeros(n)}}
+    res.roles = {"m2_z": "rubber", "shaker": "drive", "m1_hdm": "hdm"}
+    res.site_forces = {"m2_top": np.column_stack([wave, wave, 300 + 50 * wave])}
+    lay = RecordingLayout(sites={"m1_top": ["m1_hdm"], "m2_top": ["m2_z"]}, runs={"": "HDM", "rubber": "rubber"})
+    rec = SimulationRecording(tmp_path / "r.rrd", layout=lay)
+    rec.append(res)
+    stand_in = simulation_result()
+    stand_in.mounts, stand_in.roles = {}, {"m1_hdm": "rubber"}
+    stand_in.actuators = {"m1_hdm": {"length": 1e-4 * wave, "velocity": np.zeros(n), "force": 600 + 10 * wave}}
+    rec.append(stand_in, prefix="rubber")
+    rec.close()
+    names = {e: s.names for e, s in read_recording(tmp_path / "r.rrd").items()}
+    assert names["/mount/m1_hdm/force"] == ["HDM m1_hdm force [N]"]
+    assert names["/mount/m2_z/force"] == ["rubber m2_z force [N]"]
+    assert names["/mount/m2_z/deflection"] == ["rubber m2_z deflection [mm]"]
+    assert names["/excitation/shaker/position"] == ["drive shaker position [mm]"]
+    assert names["/base_force/m2_top"] == ["m2_top Fx [N]", "m2_top Fy [N]", "m2_top Fz [N]"]
+    assert names["/rubber/mount/m1_hdm/force"] == ["rubber run: rubber m1_hdm force [N]"]
+    assert not any("HDM" in n for e, ns in names.items() if "m1_hdm" not in e for n in ns)
+
+
+def test_read_recording_gives_back_what_the_recording_was_made_of(tmp_path):
+    """The documented reader (rerun's own RrdReader underneath) returns, for a recording this test
+    makes, the logged arrays in the recording's units (reference: the synthetic input, converted by
+    hand: m -> mm, Pa -> kPa), the steps and the times; the data frame holds the same numbers."""
+    from hdm_mj.errors import ParameterError
+    from hdm_mj.record.rerun import read_recording, recording_dataframe, write_simulation_rrd
+    from tests.record.synthetic import simulation_result
+
+    res = simulation_result(duration=0.2, n=201)
+    path = write_simulation_rrd(tmp_path / "r.rrd", res)
+    got = read_recording(path, ["/mount/m1_hdm/force", "mount/m1_hdm/pressure", "/mount/m1_hdm/deflection"])
+    m = res.mounts["m1_hdm"]
+    np.testing.assert_array_equal(got["/mount/m1_hdm/force"].step, np.arange(201))
+    np.testing.assert_allclose(got["/mount/m1_hdm/force"].time_s, res.time, atol=1e-9)
+    np.testing.assert_array_equal(got["/mount/m1_hdm/force"].values[:, 0], m["force"])
+    np.testing.assert_allclose(got["/mount/m1_hdm/deflection"].values[:, 0], m["deflection"] * 1e3, rtol=1e-15)
+    np.testing.assert_allclose(got["/mount/m1_hdm/pressure"].values, np.column_stack([m["p_upper"], m["p_lower"]]) / 1e3,
+                               rtol=1e-15)
+    assert got["/mount/m1_hdm/pressure"].names == ["HDM m1_hdm upper [kPa]", "HDM m1_hdm lower [kPa]"]
+    df = recording_dataframe(path, ["/mount/m1_hdm/force"])
+    np.testing.assert_array_equal(df["/mount/m1_hdm/force:HDM m1_hdm force [N]"].to_numpy(), m["force"])
+    np.testing.assert_allclose(df["sim_time_s"].to_numpy(), res.time, atol=1e-9)
+    with pytest.raises(ParameterError, match="no time series /mount/nope/force"):
+        read_recording(path, ["/mount/nope/force"])
+    with pytest.raises(ParameterError, match="no such file"):
+        read_recording(tmp_path / "missing.rrd")
