@@ -6,7 +6,7 @@ deflection. At the design pose (the bodies where the file puts them, ``qpos0``) 
 coincide: the mount is unloaded there and its static deflection is what the equilibrium solve
 finds. A gap would silently be read as a preloaded deflection (12 mm of gap: 12 mm of compression,
 with its force), so it is refused, naming the mount, the sites and the gap
-(:func:`check_design_gaps`, tolerance :data:`GAP_TOL_M`).
+(:func:`design_gap_problem`, tolerance :data:`GAP_TOL_M`).
 
 **A timestep for the mounts' fastest poles.** The HDM's fluid states have poles of a few hundred
 to a few thousand 1/s (wang2005 at 600 N: the fastest 2,464 1/s, a time constant of 0.41 ms).
@@ -29,7 +29,7 @@ import numpy as np
 
 from ..units import in_unit
 
-__all__ = ["GAP_TOL_M", "design_gaps", "check_design_gaps", "TimestepAdvice", "timestep_advice", "check_timestep",
+__all__ = ["GAP_TOL_M", "design_gaps", "design_gap_problem", "TimestepAdvice", "timestep_advice", "check_timestep",
            "recommended_timestep"]
 
 log = logging.getLogger("hdm_mj.mj")
@@ -51,11 +51,11 @@ def design_gaps(model: mujoco.MjModel, data: mujoco.MjData, actuators) -> list[t
     return out
 
 
-def check_design_gaps(model: mujoco.MjModel, data: mujoco.MjData, mounts: dict[str, list[int]], where: str) -> None:
-    """Refuse (:class:`~hdm_mj.mj.spec.SceneError`) a mount whose site and base site do not coincide
-    at the design pose; ``mounts`` maps each mount instance's name to its actuators."""
-    from .spec import SceneError
-
+def design_gap_problem(model: mujoco.MjModel, data: mujoco.MjData, mounts: dict[str, list[int]],
+                       where: str) -> str | None:
+    """The refusal (a message for :class:`~hdm_mj.mj.spec.SceneError`) of the first mount whose site
+    and base site do not coincide at the design pose, or None; ``mounts`` maps each mount instance's
+    name to its actuators."""
     name = lambda obj, k: mujoco.mj_id2name(model, obj, k) or f"#{k}"  # noqa: E731
     for mount, acts in mounts.items():
         for i, s, r, gap in design_gaps(model, data, acts):
@@ -63,13 +63,14 @@ def check_design_gaps(model: mujoco.MjModel, data: mujoco.MjData, mounts: dict[s
             if g <= GAP_TOL_M:
                 continue
             gx, gy, gz = in_unit(gap, "mm")
-            raise SceneError(
+            return (
                 f"{where}: mount '{mount}' (actuator '{name(mujoco.mjtObj.mjOBJ_ACTUATOR, i)}'): its site "
                 f"'{name(mujoco.mjtObj.mjOBJ_SITE, s)}' is {in_unit(g, 'mm'):.3f} mm from its refsite "
                 f"'{name(mujoco.mjtObj.mjOBJ_SITE, r)}' at the design pose ({gx:.3f}, {gy:.3f}, {gz:.3f} mm in world "
                 f"axes); a mount reads that offset as its deflection, so the gap would act as a preload. Rule: a "
                 f"mount's two sites coincide at the design pose (the mount unloaded; its static deflection comes from "
                 f"the equilibrium): put both sites at the same position (within {in_unit(GAP_TOL_M, 'mm'):g} mm)")
+    return None
 
 
 def recommended_timestep(fastest_time_constant: float) -> float:

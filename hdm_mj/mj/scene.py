@@ -29,7 +29,7 @@ from .bindings import Bindings, DriveBinding, ForceBinding, MountBinding, Plugin
 from .geometry import MountSite, geometry, mount_sites
 from .instances import DRIVE, FORCE, HDM
 from .plugin import make_data
-from .rules import check_design_gaps, check_timestep, timestep_advice
+from .rules import check_timestep, design_gap_problem, timestep_advice
 from .simulation import SimulationResult
 from .spec import SceneError, compile_spec, hdm_instances, scene_spec
 from ..units import accepts_quantities, to_si
@@ -65,7 +65,9 @@ class Scene:
         first = compile_spec(self.spec, self.path)
         scratch = make_data(first)
         first_bindings = bind(first, scratch)
-        check_design_gaps(first, scratch, mount_actuators(first_bindings), str(self.path))
+        problem = design_gap_problem(first, scratch, mount_actuators(first_bindings), str(self.path))
+        if problem:
+            raise SceneError(problem)
         self.equilibrium = E.solve_equilibrium(first, scratch, first_bindings, str(self.path))
         self._check_stored(first)
         E.store_in_spec(self.spec, self.equilibrium)

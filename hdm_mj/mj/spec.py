@@ -213,7 +213,7 @@ def compile_model(path, *, eval_path: str = "fast") -> mujoco.MjModel:
     (:mod:`.rules`).
     """
     from .bindings import bind, mount_actuators
-    from .rules import check_design_gaps
+    from .rules import design_gap_problem
 
     model = compile_spec(scene_spec(path, eval_path=eval_path), path)
     with P.errors_carried():
@@ -221,5 +221,7 @@ def compile_model(path, *, eval_path: str = "fast") -> mujoco.MjModel:
             data = P.make_data(model)
         except P.PluginError as exc:
             raise SceneError(f"{path}: {exc}") from None
-    check_design_gaps(model, data, mount_actuators(bind(model, data)), str(path))
+    problem = design_gap_problem(model, data, mount_actuators(bind(model, data)), str(path))
+    if problem:
+        raise SceneError(problem)
     return model
