@@ -53,9 +53,12 @@ class DivergenceWatch:
         return {k: int(d.warning[k].number) for k in _WARNINGS}
 
     def _cause(self) -> str:
+        advice = [a for a in getattr(self.scene, "timestep_advice", []) if a.recommended < self.dt]
         if self.integrator == "RK4":
+            rule = (f" (at most {min(a.recommended for a in advice):g} s: half the fastest time constant of HDM "
+                    f"{', '.join(repr(a.mount) for a in advice)})" if advice else "")
             return (f"the timestep {self.dt:g} s is too large for the fastest mode (the mounts' fluid, or a stiff mount "
-                    f"on a light body): try a smaller timestep")
+                    f"on a light body): try a smaller timestep{rule}")
         return (f"{self.integrator} integrates the fluid states at first order (actearly): use RK4 (recommended) or a "
                 f"smaller timestep than {self.dt:g} s")
 

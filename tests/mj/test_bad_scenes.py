@@ -147,6 +147,8 @@ def test_a_diverging_rk4_scene_stops_with_step_time_and_a_cause_that_fits(tmp_pa
     step, t = int(msg.split("at step ")[1].split()[0]), float(msg.split("(t = ")[1].split()[0])
     assert t == pytest.approx(0.2 * step)  # the step and the time agree
     assert "timestep 0.2 s is too large" in msg and "RK4" not in msg.split("Likely cause")[1]
+    # the timestep rule of hdm_mj.mj.rules: half the lumped mount's fastest time constant (1 / 94.4 1/s)
+    assert "at most 0.0052 s: half the fastest time constant of HDM 'mount'" in msg
 
 
 def test_euler_with_actearly_at_a_coarse_step_does_not_finish_with_time_running_backwards(tmp_path):
