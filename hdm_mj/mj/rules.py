@@ -33,8 +33,9 @@ __all__ = ["GAP_TOL_M", "design_gaps", "design_gap_problem", "TimestepAdvice", "
            "recommended_timestep"]
 
 log = logging.getLogger("hdm_mj.mj")
-GAP_TOL_M = 1e-6  # 1 um: a file's coordinates written to 6 digits coincide to well under this
-_RK4, _EULER = int(mujoco.mjtIntegrator.mjINT_RK4), int(mujoco.mjtIntegrator.mjINT_EULER)
+GAP_TOL_M = 1e-5  # 0.01 mm: MjSpec.to_xml writes 6 significant digits (up to 0.5 um per coordinate of 1 m), a
+# rubber mount of 200 N/mm preloaded by 2 N at most
+_RK4 = int(mujoco.mjtIntegrator.mjINT_RK4)
 
 
 def design_gaps(model: mujoco.MjModel, data: mujoco.MjData, actuators) -> list[tuple[int, int, int, np.ndarray]]:
