@@ -25,10 +25,13 @@ import numpy as np
 from .errors import HdmMjError, ParameterError
 from .units import column_name, in_unit
 
-__all__ = ["Table", "MissingExtraError", "require_extra", "DATA_EXTRA"]
+__all__ = ["Table", "MissingExtraError", "require_extra", "DATA_EXTRA", "read_csv_columns", "csv_rows", "CSV_FORMAT"]
 
 #: the optional extra that brings pandas and xarray
 DATA_EXTRA = "data"
+#: the number format of every result CSV: 9 significant digits (a frame read back equals the
+#: result's frame to 5e-9 relative)
+CSV_FORMAT = "%.9g"
 
 
 class MissingExtraError(HdmMjError, ImportError):
@@ -75,8 +78,12 @@ class Table:
             name = column_name(quantity, unit)
             if name in columns:
                 raise ValueError(f"column {name!r} twice in one table")
-            v = np.asarray(values, dtype=float)
-            columns[name] = np.atleast_1d(in_unit(v, unit) if convert else v)
+            raw = np.asarray(values)
+            if raw.dtype == bool:  # a flag stays a flag (True/False in a data frame, 1/0 in the CSV)
+                columns[name] = np.atleast_1d(raw.copy())
+            else:
+                v = raw.astype(float)
+                columns[name] = np.atleast_1d(in_unit(v, unit) if convert else v)
             units[name] = unit
         lengths = {len(v) for v in columns.values()}
         if len(lengths) > 1:
@@ -88,6 +95,17 @@ class Table:
 
     def _attrs(self) -> dict:
         return {**self.attrs, "units": dict(self.units)}
+
+    def to_csv(self, path, *, fmt: str = CSV_FORMAT):
+        """Write the table to ``path`` (header = the column names, flags as 1/0), atomically."""
+        from pathlib import Path
+
+        from .textfiles import atomic_write
+
+        with atomic_write(path) as fh:
+            fh.write(",".join(self.columns) + "\n")
+            fh.write(csv_rows(self.columns, fmt))
+        return Path(path)
 
     def to_dataframe(self):
         """A ``pandas.DataFrame``: the columns as they are written to the CSV, units in ``attrs``."""
@@ -126,3 +144,46 @@ class Table:
         ds = xr.Dataset(data_vars, coords={d: (d, coords[d], {"units": self.units[d]}) for d in dims})
         ds.attrs.update({k: v for k, v in self.attrs.items() if isinstance(v, (str, int, float, bool))})
         return ds
+
+
+def csv_rows(columns: Mapping[str, np.ndarray], fmt: str = CSV_FORMAT) -> str:
+    """The rows of a result CSV (no header): every column as a number in ``fmt``, flags as 1/0."""
+    import io
+
+    names = list(columns)
+    # + 0.0 turns -0.0 into 0.0: a table of results shows "0", not a "-0" that reads as a tiny negative
+    data = np.column_stack([np.asarray(columns[n], dtype=float) for n in names]) + 0.0
+    buf = io.StringIO()
+    np.savetxt(buf, data, fmt=fmt, delimiter=",")
+    return buf.getvalue()
+
+
+def read_csv_columns(path, required: Sequence[str], *, error: type[HdmMjError] = ParameterError) -> dict[str, np.ndarray]:
+    """The columns of a result CSV written by hdm-mj (header of column names, rows of numbers) by
+    name, as floats; a missing file, a missing ``required`` column or a cell that is not a number is
+    one ``error`` naming the file, the line and the column."""
+    import csv
+
+    try:
+        with open(path, newline="", encoding="utf-8-sig") as fh:
+            rows = list(csv.reader(fh))
+    except (OSError, UnicodeDecodeError) as exc:
+        raise error(f"{path}: cannot read ({getattr(exc, 'strerror', None) or exc})") from None
+    if not rows:
+        raise error(f"{path}: empty file, expected a header of column names")
+    header = [h.strip() for h in rows[0]]
+    missing = [c for c in required if c not in header]
+    if missing:
+        raise error(f"{path}: missing column(s) {', '.join(missing)} (the file has: {', '.join(header)})")
+    data = [r for r in rows[1:] if any(c.strip() for c in r)]
+    out = {}
+    for j, name in enumerate(header):
+        values = np.empty(len(data))
+        for i, r in enumerate(data):
+            cell = r[j].strip() if j < len(r) else ""
+            try:
+                values[i] = float(cell)
+            except ValueError:
+                raise error(f"{path}: line {i + 2}, column {name} = {cell!r}: expected a number") from None
+        out[name] = values
+    return out

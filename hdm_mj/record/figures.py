@@ -58,6 +58,13 @@ def _new(fig, figsize) -> mpl_figure.FigureBase:
     return fig if fig is not None else Figure(figsize=figsize, layout="constrained")
 
 
+def _panels(function: str, panels: str, ax) -> None:
+    """Refuse ``ax=`` for a figure of several panels, saying what to pass instead."""
+    if ax is not None:
+        raise TypeError(f"{function} draws {panels}: pass fig= (a Figure or SubFigure, e.g. fig.subfigures()[0]) "
+                        f"to draw it into your layout; ax= is for the one- and two-panel figures")
+
+
 def _root(obj) -> mpl_figure.Figure:
     f = obj.figure if isinstance(obj, Axes) else obj
     while isinstance(f, mpl_figure.SubFigure):
@@ -98,6 +105,32 @@ def _grid(*axes) -> None:
 
 
 # -- complex stiffness (the paper's Fig. 18) --------------------------------------------------------
+def sweep_view(result, *, what: str = "result"):
+    """A sweep as :func:`stiffness_figure` reads it: a result with ``K`` as it is, or a data frame
+    of ``SweepResult.to_dataframe()`` (or of ``sweep.csv`` read by pandas) as SI arrays."""
+    if hasattr(result, "K") and hasattr(result, "freq_hz"):
+        return result
+    from types import SimpleNamespace
+
+    from ..units import from_unit
+
+    columns = getattr(result, "columns", None)
+    names = set(columns) if columns is not None else set()
+    need = {"freq_Hz", "amp_mm", "preload_N"}
+    has_parts = {"K_storage_N_per_mm", "K_loss_N_per_mm"} <= names
+    if not (need <= names and ("K_N_per_mm" in names or has_parts)):
+        raise TypeError(f"stiffness_figure: {what} of type {type(result).__name__} is neither a sweep result nor a "
+                        f"data frame with the columns of sweep.csv (freq_Hz, amp_mm, preload_N, K_storage_N_per_mm, "
+                        f"K_loss_N_per_mm)")
+    col = lambda n: np.asarray(result[n])  # noqa: E731
+    K = (col("K_N_per_mm").astype(complex) if "K_N_per_mm" in names
+         else col("K_storage_N_per_mm").astype(float) + 1j * col("K_loss_N_per_mm").astype(float))
+    attrs = getattr(result, "attrs", {}) or {}
+    return SimpleNamespace(mount=attrs.get("mount", "sweep"), method=attrs.get("method", "unknown"),
+                           freq_hz=col("freq_Hz").astype(float), amp_m=from_unit(col("amp_mm").astype(float), "mm"),
+                           preload_n=col("preload_N").astype(float), K=from_unit(K, "N/mm"))
+
+
 def _stiffness_parts(form: str):
     if form == "polar":
         return ((lambda K: in_unit(np.abs(K), "N/mm"), "dynamic stiffness |K*| (N/mm)"),
@@ -109,13 +142,14 @@ def _stiffness_parts(form: str):
 
 
 def stiffness_figure(result, *, linear=None, measured=None, form: str = "polar", fig=None,
-                     axes: Sequence[Axes] | None = None) -> mpl_figure.Figure:
+                     axes: Sequence[Axes] | None = None, ax: Axes | Sequence[Axes] | None = None) -> mpl_figure.Figure:
     """Complex stiffness against frequency: one curve per amplitude and preload.
 
     Parameters
     ----------
     result : a sweep (``mount``, ``method``, ``freq_hz``, ``amp_m``, ``preload_n``, complex ``K`` in N/m,
-        one entry per case), e.g. :class:`hdm_mj.rig.SweepResult`
+        one entry per case), e.g. :class:`hdm_mj.rig.SweepResult`, or the data frame its
+        ``to_dataframe()`` returns (columns as in ``sweep.csv``); ``linear`` likewise
     linear : the linearised sweep sampled finely (same fields), drawn as a line per preload; it is
         amplitude independent, so only its first amplitude is drawn
     measured : measured points (``freq_hz``, ``amp_m``, ``preload_n``, ``K``, ``name``), e.g.
@@ -123,34 +157,46 @@ def stiffness_figure(result, *, linear=None, measured=None, form: str = "polar",
         computed curve at the same amplitude and preload
     form : ``"polar"`` (|K*| and loss angle, the paper's Fig. 18) or ``"rectangular"`` (K' and K'')
     fig, axes : a (sub)figure to draw two panels into, or the two axes themselves
+    ax : one axes (|K*| or K' on it, the loss angle or K'' dashed on its twin at the right), or two
+        (as ``axes``)
     """
     parts = _stiffness_parts(form)
+    result = sweep_view(result)
+    linear = None if linear is None else sweep_view(linear, what="linear")
+    twin = isinstance(ax, Axes)
+    if twin:
+        axes = (ax, ax.twinx())
+    elif ax is not None:
+        axes = ax
     if axes is None:
         f = _new(fig, (7.5, 7.0))
         axes = f.subplots(2, 1, sharex=True)
     top, bottom = axes
+    styles = ("-", "--") if twin else ("-", "-")
     groups = sorted({(float(A), float(P)) for A, P in zip(result.amp_m, result.preload_n)}, key=lambda g: (g[1], g[0]))
     colour = {g: f"C{k % 10}" for k, g in enumerate(groups)}
     for (A, P) in groups:
         m = _at(result, A, P)
         o = np.argsort(result.freq_hz[m])
         label = f"{in_unit(A, 'mm'):g} mm, {P:g} N"
-        for ax, (value, _) in zip(axes, parts):
-            ax.plot(result.freq_hz[m][o], value(result.K[m][o]), "o-", ms=3, lw=1.2, color=colour[(A, P)], label=label)
+        for a, (value, _), ls in zip(axes, parts, styles):
+            a.plot(result.freq_hz[m][o], value(result.K[m][o]), marker="o", ls=ls, ms=3, lw=1.2, color=colour[(A, P)],
+                   label=label)
     if linear is not None:
         for k, P in enumerate(np.unique(linear.preload_n)):
             m = _at(linear, linear.amp_m[0], P)
             o = np.argsort(linear.freq_hz[m])
-            for ax, (value, _) in zip(axes, parts):
-                ax.plot(linear.freq_hz[m][o], value(linear.K[m][o]), ls=("--", ":", "-.")[k % 3], color="0.2", lw=1.0,
-                        label=f"linearised, {P:g} N")
+            for a, (value, _) in zip(axes, parts):
+                a.plot(linear.freq_hz[m][o], value(linear.K[m][o]), ls=("--", ":", "-.")[k % 3], color="0.2", lw=1.0,
+                       label=f"linearised, {P:g} N")
     if measured is not None:
         _measured_points(axes, parts, measured, colour)
-    for ax, (_, ylabel) in zip(axes, parts):
-        decade_axis(ax)
-        ax.set_ylabel(ylabel)
-        _grid(ax)
-    bottom.set_xlabel("frequency f (Hz)")
+    for a, (_, ylabel) in zip(axes, parts):
+        decade_axis(a)
+        a.set_ylabel(ylabel + (" dashed" if twin and a is bottom else ""))
+        if not (twin and a is bottom):
+            _grid(a)
+    (top if twin else bottom).set_xlabel("frequency f (Hz)")
     top.legend(fontsize=8, ncol=2 if len(groups) + (measured is not None) > 4 else 1)
     what = "dynamic stiffness and loss angle" if form == "polar" else "storage and loss stiffness"
     top.set_title(f"{result.mount}: {what} ({result.method} method)\n{_conditions(result.preload_n, result.amp_m)}",
@@ -173,7 +219,7 @@ def _measured_points(axes, parts, measured, colour) -> None:
 
 
 # -- the static test (the paper's Fig. 14) ----------------------------------------------------------
-def static_figure(st, *, fig=None) -> mpl_figure.Figure:
+def static_figure(st, *, fig=None, ax=None) -> mpl_figure.Figure:
     """The quasi-static test: excitation, force, force-deflection (loading and unloading), chamber
     pressures, track flow, volume passed (the paper's Fig. 14 (a)-(f)).
 
@@ -181,6 +227,7 @@ def static_figure(st, *, fig=None) -> mpl_figure.Figure:
     ``track_flow``, ``volume_passed`` (SI arrays) and ``stiffness`` (N/m), e.g.
     :class:`hdm_mj.rig.StaticTestResult`. The test starts unloaded: its preload is 0 N.
     """
+    _panels("static_figure", "six panels", ax)
     f = _new(fig, (10.0, 8.0))
     a = f.subplots(3, 2).ravel()
     d_mm = in_unit(st.deflection, "mm")
@@ -219,7 +266,7 @@ def _loss_angle(K) -> float:
     return float(np.degrees(np.angle(K)))
 
 
-def loops_figure(tests, *, measured=None, ax: Axes | None = None) -> mpl_figure.Figure:
+def loops_figure(tests, *, measured=None, ax: Axes | None = None, fig=None) -> mpl_figure.Figure:
     """Hysteresis (force-deflection) loops of dynamic tests, means removed; the legend gives each
     loop's |K*| and loss angle.
 
@@ -229,7 +276,7 @@ def loops_figure(tests, *, measured=None, ax: Axes | None = None) -> mpl_figure.
     first-harmonic loop F = |K*| X cos(theta + delta) against x = X cos(theta) is drawn dashed.
     """
     if ax is None:
-        ax = _new(None, (6.8, 5.6)).subplots()
+        ax = _new(fig, (6.8, 5.6)).subplots()
     for k, d in enumerate(tests):
         x = in_unit(d.deflection - d.deflection.mean(), "mm")
         F = d.outputs["force"] - d.outputs["force"].mean()
@@ -274,13 +321,14 @@ def _history_grid(fig, rows, time_label: str, displacement: str) -> None:
         ax[-1, c].set_xlabel(time_label, fontsize=9)
 
 
-def histories_figure(tests, *, fig=None) -> mpl_figure.Figure:
+def histories_figure(tests, *, fig=None, ax=None) -> mpl_figure.Figure:
     """Imposed displacement, reaction force, chamber pressures and track flow over the settled
     cycles of dynamic tests, one row per test (the paper's Figs. 15-17 side by side).
 
     ``tests``: as :func:`loops_figure`, with ``t`` and ``outputs`` ``force``, ``p_upper``, ``p_lower``,
     ``track_flow``. The displacement is drawn about the static deflection x0 at the preload.
     """
+    _panels("histories_figure", "four panels per test", ax)
     f = _new(fig, (13.0, 1.2 + 2.3 * len(tests)))
     rows = []
     for d in tests:

@@ -6,31 +6,22 @@ the same table its ``to_dataframe()`` is made from: one code path for the file a
 
 from __future__ import annotations
 
-import io
 from pathlib import Path
 
 import numpy as np
 
-from ..frames import Table
+from ..frames import CSV_FORMAT, Table, csv_rows
 from .outputs import atomic_write
 
 __all__ = ["atomic_write", "write_csv", "write_table", "write_sweep_csv", "write_static_csv", "write_history_csv",
            "SWEEP_COLUMNS", "write_mounts_csv", "MountsCsv", "CSV_FORMAT"]
 
-#: the number format of every result CSV: 9 significant digits (a frame read back equals the
-#: result's frame to 5e-9 relative)
-CSV_FORMAT = "%.9g"
 SWEEP_COLUMNS = ("freq_Hz", "amp_mm", "preload_N", "K_abs_N_per_mm", "K_storage_N_per_mm", "K_loss_N_per_mm",
                  "loss_angle_deg")
 
 
 def _rows(columns: dict[str, np.ndarray], fmt: str) -> str:
-    names = list(columns)
-    # + 0.0 turns -0.0 into 0.0: a table of results shows "0", not a "-0" that reads as a tiny negative
-    data = np.column_stack([np.asarray(columns[n], dtype=float) for n in names]) + 0.0
-    buf = io.StringIO()
-    np.savetxt(buf, data, fmt=fmt, delimiter=",")
-    return buf.getvalue()
+    return csv_rows(columns, fmt)
 
 
 def write_csv(path, columns: dict[str, np.ndarray] | Table, *, fmt: str = CSV_FORMAT) -> Path:

@@ -25,9 +25,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..frames import Table
-from ..units import column_name, in_unit
-from .lanes import SETTLED, STATUS_NAMES
+from ..errors import ParameterError
+from ..frames import Table, read_csv_columns
+from ..units import column_name, from_unit, in_unit
+from .lanes import DIVERGED, SETTLED, STATUS_NAMES, UNSETTLED
 
 __all__ = ["ComplexStiffness", "RunQuality", "SweepResult", "DynamicTestResult", "StaticTestResult", "HISTORY_OUTPUTS",
            "CAVITATION_OUTPUTS"]
@@ -136,9 +137,14 @@ class SweepResult(ComplexStiffness, RunQuality):
     #: the grid of a sweep: its CSV columns that are dimensions of :meth:`to_xarray`
     GRID = (column_name("freq", "Hz"), column_name("amp", "mm"), column_name("preload", "N"))
 
+    #: the complex stiffness in a data frame (N/mm, complex), beside its parts K' and K''
+    K_COLUMN = column_name("K", "N/mm")
+    #: the cavitation columns of a sweep of a mount with the cavitation model: (quantity, unit)
+    CAVITATION_COLUMNS = (("p_upper_abs_min", "kPa"), ("cavitating_share", "1"), ("vapour_share", "1"))
+
     def table(self) -> Table:
         """The cases in engineering units (the sweep CSV), trust marks last: ``settled`` and
-        ``extrapolated`` as 1/0, ``error_estimate`` relative."""
+        ``extrapolated`` flags (True/False; 1/0 in the CSV), ``error_estimate`` relative."""
         n = self.K.size
         return Table.from_si([
             ("freq", "Hz", self.freq_hz), ("amp", "mm", self.amp_m), ("preload", "N", self.preload_n),
@@ -152,17 +158,82 @@ class SweepResult(ComplexStiffness, RunQuality):
     def _cavitation_columns(self) -> list:
         if self.cavitation is None:
             return []
-        c = self.cavitation
-        return [("p_upper_abs_min", "kPa", c["p_upper_abs_min"]), ("cavitating_share", "1", c["cavitating_share"]),
-                ("vapour_share", "1", c["vapour_share"])]
+        return [(key, unit, self.cavitation[key]) for key, unit in self.CAVITATION_COLUMNS]
 
     def columns(self) -> dict[str, np.ndarray]:
         """The columns of :meth:`table` (what ``sweep.csv`` holds)."""
         return self.table().columns
 
     def to_dataframe(self):
-        """One row per case, as in ``sweep.csv`` (a ``pandas.DataFrame``, units in ``attrs``)."""
-        return self.table().to_dataframe()
+        """One row per case, as in ``sweep.csv`` (a ``pandas.DataFrame``, units in ``attrs``), with
+        the complex stiffness ``K_N_per_mm`` (complex, N/mm) after its parts K' and K''."""
+        df = self.table().to_dataframe()
+        df.insert(df.columns.get_loc(column_name("K_loss", "N/mm")) + 1, self.K_COLUMN, in_unit(np.asarray(self.K), "N/mm"))
+        df.attrs["units"] = {**df.attrs["units"], self.K_COLUMN: "N/mm"}
+        return df
+
+    def to_csv(self, path):
+        """Write ``sweep.csv`` (the columns of :meth:`table`) to ``path``; :meth:`from_csv` reads it back."""
+        return self.table().to_csv(path)
+
+    @classmethod
+    def from_columns(cls, columns, *, mount: str, method: str, rtol: float | None = None,
+                     where: str = "columns") -> "SweepResult":
+        """A sweep from the columns of its table (engineering units, names as in ``sweep.csv``).
+
+        K is taken from ``K_storage_N_per_mm`` and ``K_loss_N_per_mm`` (or a complex ``K_N_per_mm``).
+        The CSV keeps only whether a case settled: a case that did not is read back as
+        ``unsettled``, or ``diverged`` where its K is not finite. ``where`` names the source in errors.
+        """
+        def col(quantity, unit, default=None):
+            name = column_name(quantity, unit)
+            if name in columns:
+                return np.asarray(columns[name])
+            if default is not None:
+                return default
+            raise ParameterError(f"{where}: missing column {name} (a sweep needs {', '.join(cls.GRID)}, "
+                                 f"K_storage_N_per_mm and K_loss_N_per_mm, settled)")
+
+        freq, amp, preload = (np.asarray(col(q, u), float) for q, u in (("freq", "Hz"), ("amp", "mm"), ("preload", "N")))
+        if cls.K_COLUMN in columns:
+            K = from_unit(np.asarray(columns[cls.K_COLUMN], complex), "N/mm")
+        else:
+            K = from_unit(np.asarray(col("K_storage", "N/mm"), float) + 1j * np.asarray(col("K_loss", "N/mm"), float), "N/mm")
+        n = freq.size
+        settled = np.asarray(col("settled", "1"), float) != 0.0
+        status = np.where(settled, SETTLED, np.where(np.isfinite(K), UNSETTLED, DIVERGED))
+        error = np.asarray(col("error_estimate", "1", np.full(n, np.nan)), float)
+        extrapolated = np.asarray(col("extrapolated", "1", np.zeros(n)), float) != 0.0
+        cavitation = None
+        if all(column_name(q, u) in columns for q, u in cls.CAVITATION_COLUMNS):
+            cavitation = {q: from_unit(np.asarray(columns[column_name(q, u)], float), u) for q, u in cls.CAVITATION_COLUMNS}
+        info = {} if rtol is None or not np.isfinite(rtol) else {"rtol": float(rtol)}
+        return cls(mount, method, freq, from_unit(amp, "mm"), preload, K, info, status=status, error_estimate=error,
+                   extrapolated=extrapolated, cavitation=cavitation)
+
+    @classmethod
+    def from_dataframe(cls, df, *, mount: str | None = None, method: str | None = None) -> "SweepResult":
+        """The sweep a :meth:`to_dataframe` frame holds (mount, method and rtol from ``df.attrs``
+        unless given)."""
+        attrs = getattr(df, "attrs", {}) or {}
+        return cls.from_columns({name: df[name].to_numpy() for name in df.columns},
+                                mount=mount or attrs.get("mount", "sweep"), method=method or attrs.get("method", "time"),
+                                rtol=attrs.get("rtol"), where="data frame")
+
+    @classmethod
+    def from_csv(cls, path, *, mount: str | None = None, method: str | None = None,
+                 rtol: float | None = None) -> "SweepResult":
+        """The sweep a ``sweep.csv`` holds. The CSV has no mount or method: give them, or they are
+        the file's name and ``"linear"`` where every case's error estimate is 0 (the linear method's
+        K* is exact to round-off), else ``"time"``."""
+        from pathlib import Path
+
+        columns = read_csv_columns(path, [*cls.GRID, column_name("K_storage", "N/mm"), column_name("K_loss", "N/mm"),
+                                          "settled"])
+        if method is None:
+            err = columns.get("error_estimate")
+            method = "linear" if err is not None and err.size and np.all(err == 0.0) else "time"
+        return cls.from_columns(columns, mount=mount or Path(path).name, method=method, rtol=rtol, where=str(path))
 
     def to_xarray(self):
         """The sweep as an ``xarray.Dataset`` over ``freq_Hz`` x ``amp_mm`` x ``preload_N`` (grid

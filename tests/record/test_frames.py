@@ -24,9 +24,9 @@ FREQS, AMPS, PRELOADS = (2.0, 5.0, 10.0, 20.0, 50.0), (1e-4, 1e-3), (600.0, 800.
 def test_a_sweep_frame_has_one_row_per_case_and_its_units():
     res = sweep_result(FREQS, AMPS, PRELOADS)
     df = res.to_dataframe()
-    assert df.shape == (len(FREQS) * len(AMPS) * len(PRELOADS), 10)
-    assert list(df.columns[:7]) == ["freq_Hz", "amp_mm", "preload_N", "K_abs_N_per_mm", "K_storage_N_per_mm",
-                                    "K_loss_N_per_mm", "loss_angle_deg"]
+    assert df.shape == (len(FREQS) * len(AMPS) * len(PRELOADS), 11)
+    assert list(df.columns[:8]) == ["freq_Hz", "amp_mm", "preload_N", "K_abs_N_per_mm", "K_storage_N_per_mm",
+                                    "K_loss_N_per_mm", "K_N_per_mm", "loss_angle_deg"]
     units = df.attrs["units"]
     assert units["K_abs_N_per_mm"] == "N/mm" and units["amp_mm"] == "mm" and units["loss_angle_deg"] == "deg"
     assert units["settled"] == "1" and df.attrs["mount"] == "synthetic"
@@ -41,9 +41,10 @@ def test_a_sweep_frame_has_one_row_per_case_and_its_units():
     (modal_result, lambda path, r: write_csv(path, r.table()))])
 def test_frame_to_csv_to_frame_round_trips(tmp_path, make, write):
     """The CSV is written from the same table as the frame: read back, it has the frame's columns
-    and values to the CSV's 9 significant digits."""
+    and values to the CSV's 9 significant digits (a sweep's frame has the complex K beside its parts,
+    which the CSV holds as K' and K'')."""
     res = make()
-    df = res.to_dataframe()
+    df = res.to_dataframe().drop(columns="K_N_per_mm", errors="ignore")
     back = pd.read_csv(write(tmp_path / "t.csv", res))
     assert list(back.columns) == list(df.columns)
     np.testing.assert_allclose(back.to_numpy(float), df.to_numpy(float), rtol=5e-9, atol=1e-12)
