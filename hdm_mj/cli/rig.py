@@ -58,6 +58,7 @@ def register(sub) -> None:
     add_measured_option(h, drawn_on="loop.png (the measured point at this frequency, amplitude and preload, as its "
                                     "first-harmonic loop) and compare in the summary")
     h.add_argument("--rerun", action="store_true", help="also write DIR/harmonic.rrd (needs --out)")
+    add_report_option(h, "the histories and the loop, K* and the cavitation line as printed")
     _add_rtol_option(h)
     h.set_defaults(func=run_harmonic)
 
@@ -150,6 +151,7 @@ def run_harmonic(args) -> int:
     from ..rig import dynamic_test
 
     require_out(args, "--rerun", "the recording is written to DIR/harmonic.rrd")
+    require_out(args, "--report", "the report is DIR/report.html")
     out = output_folder(args)
     measured = read_measured(args)
     amp = from_unit(args.amp, "mm")
@@ -163,11 +165,13 @@ def run_harmonic(args) -> int:
                                f"ended {d.status_name} (estimated error {format_error_estimate(d.error_estimate, '.2g')} against --rtol "
                                f"{args.rtol:g}): no result written; try a larger --rtol or a smaller amplitude")
     print(f"{model.name}: dynamic test {args.freq:g} Hz, amplitude {args.amp:g} mm, preload {args.preload:g} N")
-    print(format_dynamic_test(d, cavitation=model.cavitation_report(d.t, d.outputs)))
+    summary = format_dynamic_test(d, cavitation=model.cavitation_report(d.t, d.outputs))
+    print(summary)
     print(f"  settled: estimated error of K* {d.error_estimate:.1e} (rtol {args.rtol:g})")
     _warn(d.problems())
-    if measured is not None:
-        print(_compare_line(measured, point, d.K))
+    compare = _compare_line(measured, point, d.K) if measured is not None else None
+    if compare is not None:
+        print(compare)
     if out is not None:
         from ..record.figures import histories_figure, loops_figure, save_figure
 
@@ -179,6 +183,11 @@ def run_harmonic(args) -> int:
             from ..record.rerun import write_dynamic_test_rrd
 
             files.append(write_dynamic_test_rrd(out.file("harmonic.rrd"), d, metadata=package_versions()))
+        if args.report:
+            from ..workflows.reports import harmonic_report
+
+            files.append(harmonic_report(d, out, mount_spec=args.mount, files={p.name: p for p in files},
+                                         summary=summary, rtol=args.rtol, measured=measured, compare=compare))
         finish_output(out, files)
         if args.rerun:
             print(f"  open the recording: {recording_hint(out.path / 'harmonic.rrd')}")
@@ -235,7 +244,6 @@ def run_sweep(args) -> int:
 
     from ..mount import load_model
     from ..record.summary import format_largest_error, format_sweep_peaks
-    from ..rig.peaks import sweep_peaks
     from ..workflows import run_sweep as sweep_job
 
     require_out(args, "--report", "the report is DIR/report.html")
@@ -249,12 +257,12 @@ def run_sweep(args) -> int:
         with _sweep_runner(args) as runner:
             run = sweep_job(model, args.freq, amps, args.preload, method=args.method, out=out, progress=progress,
                             measured=measured, runner=runner, rtol=args.rtol,
-                            workers=args.workers or _default_workers())
+                            workers=args.workers or _default_workers(), peaks=True)
     finally:
         close()
     res = run.result
     print(f"{model.name}: {res.K.size} cases, method {res.method}, {run.wall_s:.2f} s")
-    print(format_sweep_peaks(res, peaks=sweep_peaks(model, res)))
+    print(format_sweep_peaks(res, peaks=run.peaks))
     cavitation = res.cavitation_line()
     if cavitation:
         print(f"  {cavitation}")

@@ -343,19 +343,30 @@ def histories_figure(tests, *, fig=None, ax=None) -> mpl_figure.Figure:
     return _root(f)
 
 
-def scene_mounts_figure(result, *, fig=None) -> mpl_figure.Figure:
+def scene_mounts_figure(result, *, static: Mapping[str, tuple[float, float]] | None = None,
+                        fig=None) -> mpl_figure.Figure:
     """Deflection, force, chamber pressures and track flow of every HDM of a scene run, one row per
     mount (``result``: ``scene``, ``excitation``, ``time`` and ``mounts[name]`` with ``deflection``,
     ``force``, ``p_upper``, ``p_lower``, ``track_flow``, e.g. :class:`hdm_mj.mj.SimulationResult`).
-    The displacement is drawn about the first sample (the static equilibrium of a scene at rest)."""
+
+    ``static``: mount -> (static load N, static deflection m) of the scene's equilibrium (e.g.
+    :meth:`hdm_mj.workflows.scene.SceneRun.static_loads`): each row is labelled with its static load
+    and the deflection drawn about the static one. Without it, the deflection is drawn about the
+    first sample shown and no static load is given (the window may start anywhere in the run).
+    """
     f = _new(fig, (13.0, 1.2 + 2.3 * max(1, len(result.mounts))))
     rows = []
     for name, r in result.mounts.items():
-        rows.append((f"{name}\nstatic {r['force'][0]:.0f} N", result.time,
-                     in_unit(r["deflection"] - r["deflection"][0], "mm"), r["force"], in_unit(r["p_upper"], "kPa"), in_unit(r["p_lower"], "kPa"),
-                     in_unit(r["track_flow"], "cm^3/s")))
+        if static is not None and name in static:
+            load, x0 = static[name]
+            label = f"{name}\nstatic {load:.1f} N"
+        else:
+            label, x0 = name, r["deflection"][0]
+        rows.append((label, result.time, in_unit(r["deflection"] - x0, "mm"), r["force"], in_unit(r["p_upper"], "kPa"),
+                     in_unit(r["p_lower"], "kPa"), in_unit(r["track_flow"], "cm^3/s")))
     if rows:
-        _history_grid(f, rows, "simulated time t (s)", "deflection x - x0 (mm)")
+        about = "x0 static" if static is not None else "x0 first sample shown"
+        _history_grid(f, rows, "simulated time t (s)", f"deflection x - x0 (mm), {about}")
     f.suptitle(f"{result.scene}: HDM histories, excitation {result.excitation or 'none'}", fontsize=11)
     return _root(f)
 

@@ -9,7 +9,8 @@ import numpy as np
 
 from ..units import in_unit
 
-__all__ = ["format_static_test", "format_dynamic_test", "format_cavitation", "format_sweep_peaks", "format_modes",
+__all__ = ["format_static_test", "format_dynamic_test", "format_cavitation", "format_sweep_peaks", "sweep_peak_rows",
+           "SWEEP_PEAK_FORMATS", "format_modes",
            "format_transmitted_forces", "format_error_estimate", "format_largest_error"]
 
 
@@ -68,26 +69,50 @@ def format_dynamic_test(d, cavitation=None) -> str:
     ] + extra)
 
 
-def format_sweep_peaks(res, peaks: dict | None = None) -> str:
-    """Per amplitude and preload: the peak loss angle and the |K*| range of a sweep.
+def sweep_peak_rows(res, peaks: dict | None = None) -> list[dict]:
+    """Per amplitude and preload of a sweep: the peak loss angle, where it is, how it was found and
+    the |K*| range, in engineering units; the one source of the terminal's peak lines and the
+    report's peak table.
 
     ``peaks`` maps (amplitude, preload) to a located peak (``hdm_mj.rig.peaks.sweep_peaks``);
-    without it the grid's largest loss angle is printed, labelled as read off the grid.
+    without it the grid's largest loss angle is given, labelled as read off the grid. Keys:
+    ``amp_mm``, ``preload_N``, ``peak_loss_angle_deg``, ``at_freq_Hz``, ``found`` (``refined``,
+    ``grid maximum``, ``band end: no interior peak``, ``grid maximum: not every case settled``),
+    ``K_abs_min_N_per_mm``, ``K_abs_max_N_per_mm``.
     """
-    lines = []
+    rows = []
     for P in np.unique(res.preload_n):
         for A in np.unique(res.amp_m):
             m = res.select(amp_m=A, preload_n=P)
             pk = None if peaks is None else peaks.get((float(A), float(P)))
             if pk is None:
                 i = int(np.argmax(res.loss_angle_deg[m]))
-                value, freq, how = res.loss_angle_deg[m][i], res.freq_hz[m][i], " (grid maximum)"
+                value, freq, how = res.loss_angle_deg[m][i], res.freq_hz[m][i], "grid maximum"
             else:
                 value, freq = pk.value, pk.freq_hz
-                how = ("" if pk.interior and pk.settled else " (band end: no interior peak)" if pk.settled
-                       else " (grid maximum: not every case settled)")
-            lines.append(f"  {in_unit(A, 'mm'):g} mm, {P:g} N: peak loss angle {value:.1f} deg at {freq:.2f} Hz{how}; "
-                         f"|K*| {in_unit(res.k_abs[m].min(), 'N/mm'):.0f} to {in_unit(res.k_abs[m].max(), 'N/mm'):.0f} N/mm")
+                how = ("refined" if pk.interior and pk.settled else "band end: no interior peak" if pk.settled
+                       else "grid maximum: not every case settled")
+            rows.append({"amp_mm": float(in_unit(A, "mm")), "preload_N": float(P), "peak_loss_angle_deg": float(value),
+                         "at_freq_Hz": float(freq), "found": how,
+                         "K_abs_min_N_per_mm": float(in_unit(res.k_abs[m].min(), "N/mm")),
+                         "K_abs_max_N_per_mm": float(in_unit(res.k_abs[m].max(), "N/mm"))})
+    return rows
+
+
+#: how the terminal and the report show each number of :func:`sweep_peak_rows` (one precision for both)
+SWEEP_PEAK_FORMATS = {"amp_mm": "g", "preload_N": "g", "peak_loss_angle_deg": ".1f", "at_freq_Hz": ".2f",
+                      "K_abs_min_N_per_mm": ".0f", "K_abs_max_N_per_mm": ".0f"}
+
+
+def format_sweep_peaks(res, peaks: dict | None = None) -> str:
+    """Per amplitude and preload: the peak loss angle and the |K*| range of a sweep (the rows of
+    :func:`sweep_peak_rows`, in :data:`SWEEP_PEAK_FORMATS`)."""
+    lines = []
+    for r in sweep_peak_rows(res, peaks):
+        v = {k: format(r[k], f) for k, f in SWEEP_PEAK_FORMATS.items()}
+        how = "" if r["found"] == "refined" else f" ({r['found']})"
+        lines.append(f"  {v['amp_mm']} mm, {v['preload_N']} N: peak loss angle {v['peak_loss_angle_deg']} deg at "
+                     f"{v['at_freq_Hz']} Hz{how}; |K*| {v['K_abs_min_N_per_mm']} to {v['K_abs_max_N_per_mm']} N/mm")
     return "\n".join(lines)
 
 

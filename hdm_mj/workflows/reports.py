@@ -17,7 +17,7 @@ from ..record.outputs import MANIFEST, OutputFolder
 from ..record.report import REPORT_NAME, Report
 from ..units import column_name, in_unit
 
-__all__ = ["sweep_report", "scene_report", "modes_report", "mount_file", "scene_files", "new_report", "finish_report"]
+__all__ = ["sweep_report", "harmonic_report", "scene_report", "modes_report", "mount_file", "scene_files", "new_report", "finish_report"]
 
 
 def mount_file(spec) -> Path | None:
@@ -84,17 +84,14 @@ def _values(values, unit: str) -> str:
     return ", ".join(f"{v:g}" for v in np.unique(np.round(in_unit(np.asarray(values), unit), 9))) + f" {unit}"
 
 
-def _sweep_peaks(res) -> dict[str, list]:
-    cols: dict[str, list] = {column_name("amp", "mm"): [], "preload_N": [], "peak_loss_angle_deg": [],
-                             "at_freq_Hz": [], column_name("K_abs_min", "N/mm"): [], column_name("K_abs_max", "N/mm"): []}
-    for P in np.unique(res.preload_n):
-        for A in np.unique(res.amp_m):
-            m = np.isclose(res.amp_m, A) & np.isclose(res.preload_n, P)
-            i = int(np.argmax(res.loss_angle_deg[m]))
-            for key, v in zip(cols, (in_unit(A, "mm"), P, res.loss_angle_deg[m][i], res.freq_hz[m][i],
-                                     in_unit(res.k_abs[m].min(), "N/mm"), in_unit(res.k_abs[m].max(), "N/mm"))):
-                cols[key].append(float(v))
-    return cols
+def _sweep_peaks(run) -> tuple[dict[str, list], dict[str, str]]:
+    """The peak table (the rows the terminal prints, :meth:`~hdm_mj.workflows.sweep.SweepRun.peak_rows`)
+    and the format of each column (the terminal's precision)."""
+    from ..record.summary import SWEEP_PEAK_FORMATS
+
+    rows = run.peak_rows()
+    keys = list(rows[0]) if rows else list(SWEEP_PEAK_FORMATS)
+    return {k: [r[k] for r in rows] for k in keys}, SWEEP_PEAK_FORMATS
 
 
 def sweep_report(run, out: OutputFolder, *, mount_spec) -> Path:
@@ -109,7 +106,8 @@ def sweep_report(run, out: OutputFolder, *, mount_spec) -> Path:
         "frequencies": f"{len(np.unique(res.freq_hz))} from {res.freq_hz.min():g} to {res.freq_hz.max():g} Hz",
         "amplitudes": _values(res.amp_m, "mm") + " (half the peak-to-peak)", "preloads": _values(res.preload_n, "N"),
         "cases": res.K.size, "computed in": f"{run.wall_s:.2f} s",
-        **({"settling": f"{res.info['settle_time_s']:.3g} s per case"} if "settle_time_s" in res.info else {})})
+        **({"settling": f"{res.info['settle_time_s']:.3g} s per case"} if "settle_time_s" in res.info else {}),
+        **({"cavitation": res.cavitation_line().removeprefix("cavitation: ")} if res.cavitation_line() else {})})
     rep.section("Figures")
     captions = {"polar": "Dynamic stiffness |K*| and loss angle against frequency, one curve per amplitude and "
                          "preload, the model's linearisation as a line (the paper's Fig. 18)",
@@ -120,7 +118,10 @@ def sweep_report(run, out: OutputFolder, *, mount_spec) -> Path:
     if run.model is not None:
         _model_graph(rep, run, out)
     rep.section("Tables")
-    rep.add_table(_sweep_peaks(res), title="peak loss angle and |K*| range per amplitude and preload")
+    peaks, fmt = _sweep_peaks(run)
+    rep.add_table(peaks, fmt=fmt, title="peak loss angle and |K*| range per amplitude and preload"
+                  + (" (peaks located by refinement between the grid points)" if run.peaks is not None else
+                     " (peaks read off the grid)"))
     if run.measured is not None:
         cmp = comparison_table(run.measured, res.freq_hz, res.amp_m, res.preload_n, res.K)
         if len(cmp["freq_Hz"]):
@@ -132,6 +133,40 @@ def sweep_report(run, out: OutputFolder, *, mount_spec) -> Path:
     inputs = [("mount parameter set", mount_file(mount_spec))]
     if run.measured is not None:
         inputs.append(("measured data", Path(run.measured.source)))
+    return finish_report(rep, out, inputs)
+
+
+def harmonic_report(d, out: OutputFolder, *, mount_spec, files: dict[str, Path], summary: str, rtol: float,
+                    measured=None, compare: str | None = None) -> Path:
+    """The report of a dynamic test ``d`` (:class:`~hdm_mj.rig.DynamicTestResult`) whose files are
+    written (``files``: name -> path). ``summary`` is the text the terminal printed for it
+    (:func:`hdm_mj.record.summary.format_dynamic_test`): the report shows those lines, so the two
+    cannot differ; ``compare`` is the terminal's line against the measured point."""
+    rep = new_report(f"{d.mount}: dynamic test at {d.freq_hz:g} Hz", out)
+    lines = [line.strip() for line in summary.splitlines() if line.strip()]
+    names = ("complex stiffness", "ranges", "cavitation")
+    rep.add_definitions({
+        "mount": f"{d.mount} ({mount_spec})", "frequency": f"{d.freq_hz:g} Hz",
+        "amplitude": f"{in_unit(d.amp_m, 'mm'):g} mm (half the peak-to-peak)", "preload": f"{d.preload_n:g} N",
+        **dict(zip(names, lines)),
+        "trust": f"{d.status_name}: estimated error of K* {d.error_estimate:.1e} (rtol {rtol:g})",
+        **({"measured": compare.strip()} if compare else {})})
+    rep.section("Figures")
+    captions = {"harmonic.png": "Imposed displacement, reaction force, chamber pressures and track flow over the "
+                                "settled cycles (the paper's Figs. 15-17)",
+                "loop.png": "Hysteresis loop, means removed; its legend gives |K*| and the loss angle"
+                            + (" (the measured point's first-harmonic loop dashed)" if measured is not None else "")}
+    for name, caption in captions.items():
+        if name in files:
+            rep.add_figure(files[name], caption=caption)
+    rep.section("Tables")
+    if "harmonic.csv" in files:
+        rep.add_link(files["harmonic.csv"], text="the recorded periods (s, mm, mm/s, N, kPa, cm^3/s)")
+    if "harmonic.rrd" in files:
+        rep.add_link(files["harmonic.rrd"], text="the rerun recording of the test")
+    inputs = [("mount parameter set", mount_file(mount_spec))]
+    if measured is not None:
+        inputs.append(("measured data", Path(measured.source)))
     return finish_report(rep, out, inputs)
 
 
@@ -178,16 +213,18 @@ def scene_report(run, out: OutputFolder, *, recording_hint: str | None = None) -
     from ..record.figures import save_figure, scene_mounts_figure
 
     scene, res = run.scene, run.result
+    static = run.static_loads() if scene.mounts else {}
     rep = new_report(f"{Path(scene.path).name}: MuJoCo run, excitation {res.excitation or 'none'}", out)
     rep.add_definitions({
         "scene": scene.path, "excitation": res.excitation or "none",
         "simulated": f"{res.time[-1]:.3g} s at a timestep of {scene.model.opt.timestep:g} s",
         "computed in": f"{run.wall_s:.2f} s",
-        **{f"HDM {b.actuator}": f"{b.model.name}, static load {b.preload:.1f} N" for b in scene.mounts}})
+        **{f"HDM {b.actuator}": f"{b.model.name}, static load {static[b.actuator][0]:.1f} N, static deflection "
+                                f"{in_unit(static[b.actuator][1], 'mm'):.3f} mm" for b in scene.mounts}})
     files: dict[str, Path] = {}
     if scene.mounts:
         rep.section("Figures")
-        files["mounts.png"] = save_figure(scene_mounts_figure(res), out.file("mounts.png"))
+        files["mounts.png"] = save_figure(scene_mounts_figure(res, static=static), out.file("mounts.png"))
         rep.add_figure(files["mounts.png"], caption="Deflection about the static equilibrium, force, chamber pressures "
                                                     "and track flow of each HDM")
     if "compare_rubber.png" in run.files:

@@ -34,6 +34,16 @@ class SweepRun:
     files: dict[str, Path] = field(default_factory=dict)
     measured: object | None = None  # hdm_mj.measured.MeasuredStiffness overlaid on the figures
     model: object | None = None  # the hdm_mj.mount.MountModel swept (its graph is drawn in the report)
+    #: the loss-angle peak of each (amplitude, preload), located by refinement (``hdm_mj.rig.peaks.sweep_peaks``;
+    #: None where not asked for): the one source of the peaks the terminal and the report show
+    peaks: dict | None = None
+
+    def peak_rows(self) -> list[dict]:
+        """The peak of each amplitude and preload as the terminal and the report show it
+        (:func:`hdm_mj.record.summary.sweep_peak_rows`)."""
+        from ..record.summary import sweep_peak_rows
+
+        return sweep_peak_rows(self.result, self.peaks)
 
     def figures(self) -> dict:
         """The sweep's figures by file name (matplotlib Figures, not yet written)."""
@@ -58,7 +68,8 @@ def linear_curve(model, freqs, preloads, *, points: int = LINEAR_CURVE_POINTS):
 
 @accepts_quantities(freqs="Hz", amps_m="m", preloads="N")
 def run_sweep(model, freqs, amps_m, preloads, *, method: str = "time", out: OutputFolder | None = None,
-              progress=None, measured=None, runner=None, rtol: float | None = None, workers: int = 1) -> SweepRun:
+              progress=None, measured=None, runner=None, rtol: float | None = None, workers: int = 1,
+              peaks: bool = False) -> SweepRun:
     """Sweep ``model`` over frequencies x amplitudes x preloads (SI) and write its files into ``out``.
 
     ``progress`` is a callable of the fraction done (time method only); ``measured`` holds measured
@@ -68,6 +79,7 @@ def run_sweep(model, freqs, amps_m, preloads, *, method: str = "time", out: Outp
     tolerance on K* of each case (default :data:`hdm_mj.rig.DEFAULT_RTOL`), ``workers`` the threads
     of the one-process sweep. ``sweep.csv`` holds each case's trust marks beside its stiffness
     (``settled``, ``error_estimate``, ``extrapolated``: see :class:`hdm_mj.rig.RunQuality`).
+    ``peaks``: also locate each amplitude and preload's loss-angle peak by refinement (``run.peaks``).
     """
     from ..record import write_csv
     from ..record.figures import save_figure
@@ -82,6 +94,10 @@ def run_sweep(model, freqs, amps_m, preloads, *, method: str = "time", out: Outp
     res = (runner or sweep)(model, freqs, amps_m, preloads, **kwargs)
     wall = time.perf_counter() - t0
     run = SweepRun(res, linear_curve(model, freqs, preloads), wall, measured=measured, model=model)
+    if peaks:
+        from ..rig.peaks import sweep_peaks
+
+        run.peaks = sweep_peaks(model, res)  # located by refinement, not read off the grid
     if out is not None:
         run.files["sweep.csv"] = write_csv(out.file("sweep.csv"), res.columns())
         for name, fig in run.figures().items():
