@@ -19,7 +19,13 @@ def _drawing_file(text: str, option: str) -> Path:
         raise ParameterError(f"{option} {text!r}: the file must end in {', '.join('.' + f for f in FORMATS)}")
     if path.is_dir():
         raise ParameterError(f"{option} {text!r}: is a folder; give a file name")
-    return path
+    from ..errors import OutputError
+    from ..record.outputs import check_output_path
+
+    try:
+        return check_output_path(path, option=option)
+    except OutputError as exc:
+        raise ParameterError(str(exc)) from None
 
 
 def register(sub) -> None:

@@ -234,7 +234,19 @@ def test_modes_heat_map_holds_the_shares_with_decoupling_line_mode_numbers_and_e
 def test_scene_mounts_figure_has_a_row_per_hdm_with_the_excitation_in_the_title():
     fig = fg.scene_mounts_figure(syn.simulation_result())
     assert "excitation idle" in fig.get_suptitle() and len(fig.get_axes()) == 4
-    assert fig.get_axes()[0].get_title() == "deflection x - x0 (mm)"
+    assert fig.get_axes()[0].get_title() == "deflection x - x0 (mm), x0 first sample shown"
+
+
+def test_scene_mounts_figure_labels_the_static_load_it_is_given_and_draws_about_its_deflection():
+    """The static load and deflection come from the caller (the scene's equilibrium), not from the
+    first sample of the window drawn (issue 24, item 6: mounts.png said 638 N for a 601.4 N load)."""
+    res = syn.simulation_result()
+    name = next(iter(res.mounts))
+    x = res.mounts[name]["deflection"]
+    fig = fg.scene_mounts_figure(res, static={name: (601.44, float(x[0]) - 1e-4)})
+    ax = fig.get_axes()[0]
+    assert ax.get_ylabel() == f"{name}\nstatic 601.4 N" and ax.get_title().endswith("x0 static")
+    np.testing.assert_allclose(ax.get_lines()[0].get_ydata(), (x - x[0] + 1e-4) * 1e3, atol=1e-12)
 
 
 @pytest.mark.parametrize("suffix, magic", [(".png", b"\x89PNG"), (".svg", b"<?xml"), (".pdf", b"%PDF")])
