@@ -58,8 +58,8 @@ def finish_output(out: OutputFolder | None, files) -> None:
     stale = out.finish()
     print(f"  wrote {out.path / 'manifest.json'}   (run {out.run_id[:8]}: the files of this run)")
     if stale:
-        print(f"hdm-mj: note: {out.path} also holds files of an earlier run that this one did not rewrite: "
-              f"{', '.join(stale)} (listed as stale_files in manifest.json)", file=sys.stderr)
+        print(f"hdm-mj: note: {out.path} also holds files this run did not write (an earlier or killed run's, or "
+              f"not hdm-mj's): {', '.join(stale)} (listed as stale_files in manifest.json)", file=sys.stderr)
 
 
 def add_report_option(parser: argparse.ArgumentParser, holds: str) -> None:
