@@ -75,13 +75,19 @@ def _limits(path: Path) -> tuple[int, int]:
         return 255, 4096
 
 
+def _shown(path: Path) -> str:
+    """A path for a message: whole, or its start and end where it is too long to read."""
+    text = str(path)
+    return repr(text) if len(text) <= 160 else repr(f"{text[:70]}...{text[-70:]}")
+
+
 def check_output_path(path, *, option: str, folder: bool = False) -> Path:
     """Refuse (:class:`OutputError`, naming the path) an output path whose file, or whose temporary,
     would exceed the file system's name or path length; ``folder``: the path is a folder a run
     writes files of up to :data:`LONGEST_FILE_NAME` bytes into."""
     path = Path(path)
     name_max, path_max = _limits(path.absolute())
-    where = f"{option} {str(path)!r}"
+    where = f"{option} {_shown(path)}"
     for part in path.absolute().parts[1:]:
         if len(part.encode()) > name_max:
             raise OutputError(f"{where}: the name {part[:24]!r}... is {len(part.encode())} bytes, more than this file "
@@ -165,7 +171,7 @@ class OutputFolder:
         self.run_id = new_run_id()
         self.files: list[Path] = []
         self._lock = None
-        self._where = where = f"{option} {str(path)!r}"
+        self._where = where = f"{option} {_shown(self.path)}"
         check_output_path(self.path, option=option, folder=True)
         if self.path.exists() and not self.path.is_dir():
             raise OutputError(f"{where}: is a file, expected a folder (give a folder name, or remove the file)")

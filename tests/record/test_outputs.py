@@ -156,7 +156,7 @@ def test_folder_paths_near_the_path_limit_are_refused_before_computing(tmp_path,
         deep = deep / ("d" * 200)
     assert main(["static", LUMPED, "--out", str(deep)]) == 2
     err = capsys.readouterr().err
-    assert "--out" in err and "give a shorter path" in err and "d" * 200 in err
+    assert "--out" in err and "give a shorter path" in err and str(tmp_path)[:40] in err and "d" * 60 + "'" in err
     assert not any(tmp_path.iterdir())
     assert main(["static", LUMPED, "--out", str(tmp_path / ("n" * 256))]) == 2
     assert "more than this file system's 255: give a shorter name" in capsys.readouterr().err
