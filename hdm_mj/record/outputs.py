@@ -27,7 +27,6 @@ from __future__ import annotations
 
 import datetime as _dt
 import errno
-import fcntl
 import gc
 import hashlib
 import json
@@ -36,6 +35,11 @@ import socket
 import tempfile
 import weakref
 from pathlib import Path
+
+try:
+    import fcntl
+except ImportError:  # not a POSIX system: folders are not locked
+    fcntl = None
 
 from ..errors import OutputError
 from ..textfiles import TEMPORARY_NAME, atomic_write, temporary_path
@@ -192,6 +196,8 @@ class OutputFolder:
     # -- one run at a time ------------------------------------------------------------------------
     def _take_lock(self) -> None:
         """Hold ``LOCK`` exclusively, or refuse naming the run that holds it."""
+        if fcntl is None:
+            return
         lock = self.path / LOCK
         for _ in range(20):  # the holder may remove the file between our open and our flock: open it again
             fh = open(lock, "a+", encoding="utf-8")
