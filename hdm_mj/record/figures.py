@@ -344,7 +344,7 @@ def histories_figure(tests, *, fig=None, ax=None) -> mpl_figure.Figure:
 
 
 def scene_mounts_figure(result, *, static: Mapping[str, tuple[float, float]] | None = None,
-                        fig=None) -> mpl_figure.Figure:
+                        fig=None, ax=None) -> mpl_figure.Figure:
     """Deflection, force, chamber pressures and track flow of every HDM of a scene run, one row per
     mount (``result``: ``scene``, ``excitation``, ``time`` and ``mounts[name]`` with ``deflection``,
     ``force``, ``p_upper``, ``p_lower``, ``track_flow``, e.g. :class:`hdm_mj.mj.SimulationResult`).
@@ -354,6 +354,7 @@ def scene_mounts_figure(result, *, static: Mapping[str, tuple[float, float]] | N
     and the deflection drawn about the static one. Without it, the deflection is drawn about the
     first sample shown and no static load is given (the window may start anywhere in the run).
     """
+    _panels("scene_mounts_figure", "four panels per HDM", ax)
     f = _new(fig, (13.0, 1.2 + 2.3 * max(1, len(result.mounts))))
     rows = []
     for name, r in result.mounts.items():
@@ -373,7 +374,7 @@ def scene_mounts_figure(result, *, static: Mapping[str, tuple[float, float]] | N
 
 # -- mounting-system modes --------------------------------------------------------------------------
 def modes_figure(result, *, excitations: Mapping[str, float | tuple[float, float]] | None = None,
-                 decoupling_target: float = 90.0, fig=None) -> mpl_figure.Figure:
+                 decoupling_target: float = 90.0, fig=None, ax=None) -> mpl_figure.Figure:
     """Kinetic-energy distribution of the modes as a heat map (mode x DOF), one row of panels per
     modal method: the shares in %, each mode's decoupling ratio against ``decoupling_target``, and
     the mode frequencies with the excitations marked.
@@ -383,6 +384,7 @@ def modes_figure(result, *, excitations: Mapping[str, float | tuple[float, float
     :class:`hdm_mj.pms.ModalResult`. ``excitations``: label -> a frequency (a line) or a
     ``(low, high)`` band (shaded), in Hz.
     """
+    _panels("modes_figure", "three panels per modal method", ax)
     f = _new(fig, (13.0, 9.0))
     methods = [(f"(a) mounts as dynamic stiffness at each mode's frequency, amplitude "
                 f"{in_unit(result.amplitude_m, 'mm'):g} mm", result.dynamic_stiffness),

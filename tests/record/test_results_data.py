@@ -12,7 +12,7 @@ import pytest
 from hdm_mj.rig import SweepResult
 from hdm_mj.rig.lanes import DIVERGED, SETTLED, UNSETTLED
 
-from .synthetic import dynamic_result, static_result, sweep_result
+from .synthetic import dynamic_result, modal_result, simulation_result, static_result, sweep_result
 
 pd = pytest.importorskip("pandas")
 
@@ -115,5 +115,6 @@ def test_plot_draws_into_one_axes_as_the_readme_says():
     assert len(f.axes) == 2 and f.axes[0] is ax and ax.lines
     ax2 = Figure().subplots()
     assert isinstance(dynamic_result().plot(kind="loops", fig=ax2.figure), mpl_figure.Figure)
-    with pytest.raises(TypeError, match="pass fig="):
-        static_result().plot(ax=Figure().subplots())
+    for make in (static_result, modal_result, simulation_result):
+        with pytest.raises(TypeError, match="pass fig="):
+            make().plot(ax=Figure().subplots())
