@@ -126,7 +126,7 @@ def sweep_view(result, *, what: str = "result"):
     K = (col("K_N_per_mm").astype(complex) if "K_N_per_mm" in names
          else col("K_storage_N_per_mm").astype(float) + 1j * col("K_loss_N_per_mm").astype(float))
     attrs = getattr(result, "attrs", {}) or {}
-    return SimpleNamespace(mount=attrs.get("mount", "sweep"), method=attrs.get("method", "unknown"),
+    return SimpleNamespace(mount=attrs.get("mount", "sweep"), method=attrs.get("method", "unrecorded"),
                            freq_hz=col("freq_Hz").astype(float), amp_m=from_unit(col("amp_mm").astype(float), "mm"),
                            preload_n=col("preload_N").astype(float), K=from_unit(K, "N/mm"))
 
