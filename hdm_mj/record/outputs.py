@@ -200,7 +200,11 @@ class OutputFolder:
             return
         lock = self.path / LOCK
         for _ in range(20):  # the holder may remove the file between our open and our flock: open it again
-            fh = open(lock, "a+", encoding="utf-8")
+            try:
+                fh = open(lock, "a+", encoding="utf-8")
+            except OSError as exc:
+                raise OutputError(f"{self._where}: cannot open its lock file {LOCK} ({exc.strerror or exc}); if no "
+                                  f"hdm-mj run is writing into the folder, remove that file") from None
             try:
                 fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
             except OSError as exc:
