@@ -22,6 +22,18 @@ columns ``freq_Hz, preload_N``; the first harmonics over the whole cycles in the
 With ``p_upper_kPa`` (the upper-chamber pressure, measured) they also give the pressure transfer
 P* = p_1 / x_1.
 
+**A lab export** in its own layout: ``columns`` (the CLI's ``--columns``, text or a small TOML
+file, :func:`column_map`) says which column holds which quantity and in which unit, such as
+``freq=Frequency[Hz],amp_pp=Displacement p-p[mm],preload=Preload[kN],K_abs=Kdyn[kN/m],loss_angle=Phase[rad]``:
+roles :data:`COLUMN_ROLES` (``amp_pp`` a peak-to-peak amplitude, halved; ``K_abs``/``loss_angle`` or
+``K_storage``/``K_loss`` the stiffness pair, the angle in deg or rad), each ``HEADER[UNIT]`` (the
+unit may be left out where the header carries it, ``Frequency [Hz]`` or ``Frequency (Hz)``) or a
+constant for the whole file (``preload=600 N``: a lab sweep at one preload). Units go through
+:func:`hdm_mj.units.to_si` (pint), so any unit of the right dimension is accepted and a wrong one is
+refused by name. The mapping may also name the file's ``separator`` (``;``, ``semicolon``, ``tab``)
+and ``decimal`` mark (``comma``: ``decimal = ","`` in a file). Columns of
+the standard layout that the mapping does not name are read as usual.
+
 Lines starting with ``#`` are comments (kept, for the fit's output); blank lines are skipped;
 other columns (``temp_C``, ...) are ignored. Every error names the file, the line and the column,
 the value and what was expected: a missing column, a cell that is not a finite number (a NaN row is
@@ -33,6 +45,7 @@ cells than the header, a file whose columns are separated by semicolons or tabs.
 from __future__ import annotations
 
 import csv
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -40,10 +53,10 @@ import numpy as np
 
 from .errors import ParameterError
 from .textfiles import number_column, read_text
-from .units import column_name, from_unit, in_unit
+from .units import column_name, from_unit, in_unit, to_si
 
 __all__ = ["MeasuredStiffness", "MeasuredDataError", "read_stiffness_csv", "read_rubber_table", "read_time_histories",
-           "first_harmonics", "POINT_COLUMNS", "POLAR_COLUMNS", "RECTANGULAR_COLUMNS", "MATCH_RTOL",
+           "first_harmonics", "ColumnMap", "column_map", "COLUMN_ROLES", "POINT_COLUMNS", "POLAR_COLUMNS", "RECTANGULAR_COLUMNS", "MATCH_RTOL",
            "PAIR_TOLERANCE"]
 
 F, A, P = "freq_Hz", column_name("amp", "mm"), "preload_N"
@@ -60,6 +73,11 @@ MATCH_RTOL = 1e-3
 #: both stiffness pairs given: largest |K_polar - K_rect| / |K| accepted (a lab file rounds to ~0.1 %)
 PAIR_TOLERANCE = 1e-2
 _OTHER_SEPARATORS = {";": "semicolons", "\t": "tabs", "|": "vertical bars"}
+_WORDS = {"semicolons": "semicolon", "tabs": "tab", "vertical bars": "bar"}
+#: the separators and decimal marks a mapping may name, by symbol or word
+_SEPARATORS = {",": ",", "comma": ",", ";": ";", "semicolon": ";", "\t": "\t", "\\t": "\t", "tab": "\t", "|": "|",
+               "bar": "|"}
+_DECIMALS = {".": ".", "point": ".", ",": ",", "comma": ","}
 
 
 class MeasuredDataError(ParameterError):
@@ -156,7 +174,15 @@ class _Rows:
         """Refuse a file without the columns ``names`` (``what`` they are for)."""
         missing = self.missing(names)
         if missing:
-            raise MeasuredDataError(f"{self.path}: {missing} ({what}); columns present: {', '.join(self.header)}")
+            raise MeasuredDataError(f"{self.path}: {missing} ({what}); columns present: {', '.join(self.header)}"
+                                    f"{self.map_hint}")
+
+    @property
+    def map_hint(self) -> str:
+        """How to read a file in another layout (said where a column is missing)."""
+        return ("; a file in another layout (a lab export) is read by mapping its columns: --columns "
+                "freq=HEADER[Hz],amp=HEADER[mm],preload=HEADER[N],K_abs=HEADER[N/mm],loss_angle=HEADER[deg] (or "
+                "K_storage, K_loss; amp_pp for a peak-to-peak amplitude; a constant such as preload=600 N)")
 
     def check(self, name: str, values: np.ndarray, bad: np.ndarray, expected: str) -> None:
         """Refuse the first value where ``bad``, naming its line and column."""
@@ -165,7 +191,166 @@ class _Rows:
             raise MeasuredDataError(f"{self.path}: line {self.lines[k]}, column {name} = {values[k]:g}: expected {expected}")
 
 
-def _read_rows(path: Path) -> _Rows:
+#: what a lab export's column can be mapped to: role -> (standard column, SI unit, engineering unit, scale)
+COLUMN_ROLES: dict[str, tuple[str, str, str, float]] = {
+    "freq": (F, "Hz", "Hz", 1.0), "amp": (A, "m", "mm", 1.0), "amp_pp": (A, "m", "mm", 0.5),
+    "preload": (P, "N", "N", 1.0),
+    "K_abs": (POLAR_COLUMNS[0], "N/m", "N/mm", 1.0), "loss_angle": (POLAR_COLUMNS[1], "rad", "deg", 1.0),
+    "K_storage": (RECTANGULAR_COLUMNS[0], "N/m", "N/mm", 1.0), "K_loss": (RECTANGULAR_COLUMNS[1], "N/m", "N/mm", 1.0),
+    "K_abs_sd": (SD_POLAR[0], "N/m", "N/mm", 1.0), "loss_angle_sd": (SD_POLAR[1], "rad", "deg", 1.0),
+    "K_storage_sd": (SD_RECTANGULAR[0], "N/m", "N/mm", 1.0), "K_loss_sd": (SD_RECTANGULAR[1], "N/m", "N/mm", 1.0),
+    "weight": (WEIGHT, "dimensionless", "1", 1.0),
+}
+_SPEC = re.compile(r"^(.*?)\s*[\[(]([^\[\]()]*)[\])]\s*$")  # HEADER[UNIT] or HEADER (UNIT)
+_CONSTANT = re.compile(r"^\s*[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?(\s*\S.*)?$")
+
+
+@dataclass(frozen=True)
+class ColumnMap:
+    """How a lab export's columns map to the measured quantities (see the module docstring).
+
+    ``entries``: role -> the text given for it (``"Frequency[Hz]"``, ``"600 N"``); ``source`` names
+    where the mapping came from (``--columns`` or its file), for messages."""
+
+    entries: dict
+    source: str = "--columns"
+    separator: str = ","
+    decimal: str = "."
+
+
+def column_map(spec, *, where: str = "--columns") -> ColumnMap | None:
+    """A :class:`ColumnMap` from ``ROLE=HEADER[UNIT],...`` text, a TOML file's path (its roles as keys,
+    optionally ``separator`` and ``decimal``), a dict of roles, or a ColumnMap (None stays None)."""
+    if spec is None or isinstance(spec, ColumnMap):
+        return spec
+    extra: dict = {}
+    if isinstance(spec, (str, Path)) and (str(spec).endswith(".toml") or Path(str(spec)).is_file()):
+        import tomllib
+
+        path = Path(spec)
+        text = read_text(path, expected="a TOML file mapping the measured file's columns", error=MeasuredDataError)
+        try:
+            doc = tomllib.loads(text)
+        except tomllib.TOMLDecodeError as exc:
+            raise MeasuredDataError(f"{path}: not valid TOML: {exc}") from None
+        doc = doc.get("columns", doc) if isinstance(doc.get("columns"), dict) else doc
+        where = str(path)
+        extra = {k: doc.pop(k) for k in ("separator", "decimal") if k in doc}
+        entries = doc
+    elif isinstance(spec, str):
+        entries = {}
+        for part in (p for p in spec.split(",") if p.strip()):
+            role, sep, value = part.partition("=")
+            if not sep or not value.strip():
+                raise MeasuredDataError(f"{where}: {part.strip()!r}: expected ROLE=HEADER[UNIT] (such as "
+                                        f"freq=Frequency[Hz]); roles: {', '.join(COLUMN_ROLES)}")
+            if role.strip() in entries or role.strip() in extra:
+                raise MeasuredDataError(f"{where}: role {role.strip()!r} given twice")
+            (extra if role.strip() in ("separator", "decimal") else entries)[role.strip()] = value.strip()
+    elif isinstance(spec, dict):
+        entries = dict(spec)
+        extra = {k: entries.pop(k) for k in ("separator", "decimal") if k in entries}
+    else:
+        raise MeasuredDataError(f"{where}: {spec!r}: expected ROLE=HEADER[UNIT],... text, a TOML file or a dict")
+    if not entries:
+        raise MeasuredDataError(f"{where}: no column mapped (expected ROLE=HEADER[UNIT],...; roles: "
+                                f"{', '.join(COLUMN_ROLES)})")
+    for role, value in entries.items():
+        if role not in COLUMN_ROLES:
+            raise MeasuredDataError(f"{where}: unknown role {role!r}; expected one of {', '.join(COLUMN_ROLES)}")
+        if not isinstance(value, str) or not value.strip():
+            raise MeasuredDataError(f"{where}: {role} = {value!r}: expected the column's header and unit as text, "
+                                    f"such as \"Frequency[Hz]\", or a constant with its unit (\"600 N\")")
+    if "amp" in entries and "amp_pp" in entries:
+        raise MeasuredDataError(f"{where}: give amp (half the peak-to-peak) or amp_pp (peak-to-peak), not both")
+    for key, allowed in (("separator", _SEPARATORS), ("decimal", _DECIMALS)):
+        if key in extra:
+            if extra[key] not in allowed:
+                raise MeasuredDataError(f"{where}: {key} = {extra[key]!r}: expected one of "
+                                        f"{', '.join(map(repr, allowed))}")
+            extra[key] = allowed[extra[key]]
+    if extra.get("separator", ",") == extra.get("decimal", ".") == ",":
+        raise MeasuredDataError(f"{where}: decimal = ',' needs another separator (separator = ';')")
+    return ColumnMap({k: v.strip() for k, v in entries.items()}, where, **extra)
+
+
+def _norm(text: str) -> str:
+    return "".join(text.split()).lower()
+
+
+@dataclass(frozen=True)
+class _MappedRows(_Rows):
+    """A lab export seen in the standard layout: each mapped column, or a constant, read in the
+    lab's unit and handed out in the standard column's engineering unit."""
+
+    mapped: dict = field(default_factory=dict)  # standard column -> (lab header or None, factor, constant, text)
+    mapping: ColumnMap | None = None
+
+    def column(self, name: str) -> np.ndarray:
+        if name not in self.mapped:
+            return super().column(name)
+        header, factor, constant, _ = self.mapped[name]
+        if header is None:
+            return np.full(len(self.rows), constant)
+        # the file's own headers come first in ``header``, so the index is the file's column
+        return number_column(self.path, self.header, self.rows, header, error=MeasuredDataError) * factor
+
+    @property
+    def map_hint(self) -> str:
+        return f" (mapped by {self.mapping.source}: {', '.join(f'{k}={v}' for k, v in self.mapping.entries.items())})"
+
+    def check(self, name: str, values: np.ndarray, bad: np.ndarray, expected: str) -> None:
+        if name in self.mapped and np.any(bad):
+            k = int(np.flatnonzero(bad)[0])
+            header, _, _, text = self.mapped[name]
+            what = f"column {header}" if header is not None else f"the constant {text!r}"
+            raise MeasuredDataError(f"{self.path}: line {self.lines[k]}, {what} (mapped by {self.mapping.source} as "
+                                    f"{name}) = {values[k]:g} in {name}'s unit: expected {expected}")
+        super().check(name, values, bad, expected)
+
+
+def _apply_map(t: _Rows, cmap: ColumnMap) -> _MappedRows:
+    """The rows of ``t`` seen through the mapping (every mapped header found, every unit checked)."""
+    by_norm = {_norm(h): h for h in t.header}
+    mapped = {}
+    for role, text in cmap.entries.items():
+        column, si, eng, scale = COLUMN_ROLES[role]
+        m = _SPEC.match(text)
+        header = by_norm.get(_norm(text))  # the whole text is the header ("Frequency [Hz]")
+        unit = m.group(2).strip() if m else None
+        if header is None and m:
+            header = by_norm.get(_norm(m.group(1)))
+        label = f"{role} = {text!r}"
+        if header is None and _CONSTANT.match(text):
+            try:
+                value = to_si(text, si, where=cmap.source, field=role)
+            except ParameterError:
+                raise MeasuredDataError(f"{cmap.source}: {label}: no such column, and not a constant {role} with "
+                                        f"its unit (such as {role}=1 {eng})") from None
+            mapped[column] = (None, 1.0, in_unit(value * scale, eng), text)
+            continue
+        if header is None:
+            raise MeasuredDataError(f"{t.path}: no column {(m.group(1) if m else text)!r} (mapped by {cmap.source}: "
+                                    f"{label}); columns present: {', '.join(t.header)}")
+        if unit is None and si != "dimensionless":
+            own = _SPEC.match(header)
+            unit = own.group(2).strip() if own else None
+            if not unit:
+                raise MeasuredDataError(f"{cmap.source}: {label}: give the column's unit, such as "
+                                        f"{role}={header}[{eng}]")
+        try:
+            factor = 1.0 if not unit else to_si(f"1 {unit}", si, where=cmap.source, field=role)
+        except ParameterError:
+            raise MeasuredDataError(f"{cmap.source}: {label}: {unit!r} is not a unit of {role} (expected a unit "
+                                    f"such as {eng})") from None
+        if column in mapped or any(m_[0] == header for m_ in mapped.values()):
+            raise MeasuredDataError(f"{cmap.source}: {label}: that quantity or column is mapped twice")
+        mapped[column] = (header, in_unit(factor * scale, eng), None, text)
+    header = list(t.header) + [c for c in mapped if c not in t.header]
+    return _MappedRows(t.path, header, t.rows, t.comments, mapped, cmap)
+
+
+def _read_rows(path: Path, cmap: ColumnMap | None = None) -> _Rows:
     text = read_text(path, expected="a CSV file of measured data", error=MeasuredDataError)
     lines = text.splitlines()
     comments = tuple(ln.lstrip().lstrip("#").strip() for ln in lines if ln.lstrip().startswith("#"))
@@ -173,13 +358,18 @@ def _read_rows(path: Path) -> _Rows:
     if not numbered:
         raise MeasuredDataError(f"{path}: empty: no header line (expected a CSV with a header line such as "
                                 f"{', '.join(POINT_COLUMNS)} and a stiffness pair, then one row per point)")
-    parsed = list(csv.reader([line for _, line in numbered]))
+    delimiter = cmap.separator if cmap is not None else ","
+    parsed = list(csv.reader([line for _, line in numbered], delimiter=delimiter))
+    if cmap is not None and cmap.decimal == ",":
+        parsed = [parsed[0]] + [[c.replace(",", ".") for c in row] for row in parsed[1:]]
     header = [h.strip() for h in parsed[0]]
-    separator = next((name for sep, name in _OTHER_SEPARATORS.items() if len(header) == 1 and sep in header[0]), None)
+    separator = next((name for sep, name in _OTHER_SEPARATORS.items() if len(header) == 1 and sep in header[0]
+                      and sep != delimiter), None)
     if separator:
         raise MeasuredDataError(f"{path}: line {numbered[0][0]}: the header is one column holding {separator}: the "
                                 f"file separates its columns with {separator}, expected commas (as sweep.csv; decimal "
-                                f"points, not commas)")
+                                f"points, not commas), or say so with --columns ...,separator={_WORDS[separator]} "
+                                f"(and decimal=comma for decimal commas)")
     twice = sorted({h for h in header if header.count(h) > 1})
     if twice:
         raise MeasuredDataError(f"{path}: line {numbered[0][0]}: column(s) {', '.join(twice)} appear more than once "
@@ -195,7 +385,8 @@ def _read_rows(path: Path) -> _Rows:
         rows.append((n, row))
     if not rows:
         raise MeasuredDataError(f"{path}: a header but no data rows")
-    return _Rows(path, header, rows, comments)
+    t = _Rows(path, header, rows, comments)
+    return _apply_map(t, cmap) if cmap is not None else t
 
 
 def _stiffness(t: _Rows) -> np.ndarray:
@@ -206,7 +397,7 @@ def _stiffness(t: _Rows) -> np.ndarray:
         partial = POLAR_COLUMNS if any(c in t.header for c in POLAR_COLUMNS) else RECTANGULAR_COLUMNS
         raise MeasuredDataError(f"{t.path}: missing the stiffness, {t.missing(partial)} (give a stiffness pair: "
                                 f"{' and '.join(POLAR_COLUMNS)}, or {' and '.join(RECTANGULAR_COLUMNS)}); columns "
-                                f"present: {', '.join(t.header)}")
+                                f"present: {', '.join(t.header)}{t.map_hint}")
     K = None
     if polar:
         k_abs, angle = (t.column(c) for c in POLAR_COLUMNS)
@@ -257,14 +448,15 @@ def _refuse_repeated_points(t: _Rows, freq, amp_mm, preload) -> None:
                                     f"standard deviation)")
 
 
-def read_stiffness_csv(path) -> MeasuredStiffness:
-    """Read measured complex-stiffness points (the format of this module's docstring) into SI.
+def read_stiffness_csv(path, *, columns=None) -> MeasuredStiffness:
+    """Read measured complex-stiffness points (the format of this module's docstring) into SI;
+    ``columns`` maps a lab export's columns and units (:func:`column_map`).
 
     Raises :class:`MeasuredDataError` (a :class:`~hdm_mj.errors.ParameterError`: the CLI's exit 2)
     naming the file, line, column and value of the first problem found.
     """
     path = Path(path)
-    t = _read_rows(path)
+    t = _read_rows(path, column_map(columns))
     t.require(POINT_COLUMNS, "the test point: frequency, amplitude, preload")
     freq, amp_mm, preload = (t.column(c) for c in POINT_COLUMNS)
     t.check(F, freq, freq <= 0, "a frequency > 0 Hz")

@@ -75,6 +75,17 @@ def add_measured_option(parser: argparse.ArgumentParser, *, drawn_on: str) -> No
                         help=f"measured points to overlay on {drawn_on}: a CSV with freq_Hz, amp_mm, preload_N and "
                              f"K_abs_N_per_mm, loss_angle_deg or K_storage_N_per_mm, K_loss_N_per_mm (the columns of "
                              f"sweep.csv)")
+    add_columns_option(parser)
+
+
+def add_columns_option(parser: argparse.ArgumentParser) -> None:
+    """``--columns``: how a lab export's columns map to the measured quantities (hdm_mj.measured)."""
+    parser.add_argument("--columns", metavar="ROLE=HEADER[UNIT],...|MAP.toml",
+                        help="read a measured file in its own layout (a lab export): which column holds what, in "
+                             "which unit, e.g. freq=Frequency[Hz],amp_pp=Stroke p-p[mm],preload=600 N,"
+                             "K_abs=Kdyn[kN/m],loss_angle=Phase[rad] (roles freq, amp, amp_pp, preload, K_abs, "
+                             "loss_angle or K_storage, K_loss, weight, *_sd; separator=semicolon, decimal=comma), "
+                             "or a TOML file with these keys")
 
 
 def require_out(args, option: str, writes: str) -> None:
@@ -89,7 +100,7 @@ def read_measured(args):
         return None
     from ..measured import read_stiffness_csv
 
-    return read_stiffness_csv(args.measured)
+    return read_stiffness_csv(args.measured, columns=getattr(args, "columns", None))
 
 
 def recording_hint(path) -> str:

@@ -274,14 +274,6 @@ def run_sweep(args) -> int:
 
 
 def _sweep_compare_line(measured, res) -> str:
-    import numpy as np
+    from ..record.measured import comparison_line, comparison_table
 
-    from ..record.measured import comparison_table
-
-    cmp = comparison_table(measured, res.freq_hz, res.amp_m, res.preload_n, res.K)
-    n = len(cmp["freq_Hz"])
-    line = f"  measured: {len(measured)} points from {measured.source}, {n} at computed cases"
-    if n:
-        line += (f": |K*| error up to {np.abs(cmp['K_abs_error_pct']).max():.1f} %, loss angle up to "
-                 f"{np.abs(cmp['loss_angle_difference_deg']).max():.1f} deg")
-    return line
+    return comparison_line(measured, comparison_table(measured, res.freq_hz, res.amp_m, res.preload_n, res.K))

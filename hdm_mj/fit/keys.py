@@ -11,8 +11,10 @@ fitted, including keys added after this module was written. Three kinds of key:
   (``upper_chamber.stiffness_added+upper_chamber.stiffness_removed``): one dimensionless scale
   factor (start 1) that multiplies every value named, so a measured curve keeps its shape.
 
-Positive parameters are fitted in log scale (default bounds a factor 10 either way of the
-start); a parameter that may be zero or negative is fitted in linear scale and needs bounds.
+Positive parameters are fitted in log scale (default bounds a factor 100 either way of the
+start: a start 10 times off, a first guess an engineer may well make, then leaves the truth inside
+with room, where a factor 10 put it on the bound); a parameter that may be zero or negative is
+fitted in linear scale and needs bounds.
 """
 
 from __future__ import annotations
@@ -26,9 +28,9 @@ import numpy as np
 
 from ..errors import ParameterError
 
-__all__ = ["FreeParameter", "free_parameters", "apply_values", "parse_bounds", "DEFAULT_BOUND_FACTOR"]
+__all__ = ["FreeParameter", "free_parameters", "apply_values", "parse_bounds", "key_list", "DEFAULT_BOUND_FACTOR"]
 
-DEFAULT_BOUND_FACTOR = 10.0  # log-scaled parameters: start / 10 .. start * 10 unless bounded
+DEFAULT_BOUND_FACTOR = 100.0  # log-scaled parameters: start / 100 .. start * 100 unless bounded (see fit.solve)
 _NUMBER_UNIT = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(.*?)\s*$")
 _INDEX = re.compile(r"^(.*)\[(\d+)\]$")
 
@@ -136,10 +138,28 @@ def _target(doc: dict, key: str, where: str) -> tuple[_Target, object, str]:
     return _Target(path, None, False), number, unit
 
 
+def key_list(keys, *, where: str, option: str, example: str) -> list[str]:
+    """``keys`` as a list of strings, refusing a single string (it would be read letter by letter)
+    and anything else that is not a list of strings; ``option`` names the input in the message."""
+    if isinstance(keys, str):
+        raise ParameterError(f"{where}: {option} = {keys!r} is one string; expected a list of them, such as "
+                             f"[{example!r}] (a string would be read letter by letter)")
+    try:
+        out = list(keys)
+    except TypeError:
+        raise ParameterError(f"{where}: {option} = {keys!r}: expected a list of strings, such as [{example!r}]") from None
+    bad = [k for k in out if not isinstance(k, str)]
+    if bad:
+        raise ParameterError(f"{where}: {option} holds {bad[0]!r} ({type(bad[0]).__name__}); expected a list of "
+                             f"strings, such as [{example!r}]")
+    return out
+
+
 def parse_bounds(texts, *, where: str = "--bounds") -> dict[str, tuple[float, float]]:
     """``["track.resistance=5e7:5e8", ...]`` -> {key: (lo, hi)}, in the parameter's unit."""
     out: dict[str, tuple[float, float]] = {}
-    for text in texts or ():
+    texts = key_list(texts or (), where=where, option="bounds", example="track.resistance=5e7:5e8")
+    for text in texts:
         key, sep, rng = str(text).partition("=")
         lo_s, colon, hi_s = rng.partition(":")
         try:
@@ -158,7 +178,12 @@ def parse_bounds(texts, *, where: str = "--bounds") -> dict[str, tuple[float, fl
 def free_parameters(doc: dict, keys, *, bounds: dict | None = None, where: str = "start file") -> list[FreeParameter]:
     """Resolve the free keys in the start document, with their start values, units and bounds."""
     bounds = dict(bounds or {})
-    keys = [k.strip() for k in keys if k.strip()]
+    keys = key_list(keys, where=where, option="free parameters", example="track.resistance")
+    empty = [i for i, k in enumerate(keys) if not k.strip()]
+    if keys and empty:
+        raise ParameterError(f"{where}: free parameter {empty[0] + 1} of {len(keys)} is empty ({', '.join(map(repr, keys))}"
+                             f"); give TOML keys separated by single commas (--free KEY[,KEY...])")
+    keys = [k.strip() for k in keys]
     if not keys:
         raise ParameterError(f"{where}: no free parameter given (--free KEY[,KEY...])")
     if len(set(keys)) != len(keys):

@@ -71,9 +71,10 @@ def relative_error(K_model, K) -> np.ndarray:
     return 2.0 * (K_model - K) / (np.abs(K_model) + np.abs(K))
 
 
-def read_stiffness_csv(path) -> MeasuredStiffness:
-    """Measured complex-stiffness points for a fit (the format of :mod:`hdm_mj.measured`)."""
-    return MeasuredStiffness.of(_read.read_stiffness_csv(path))
+def read_stiffness_csv(path, *, columns=None) -> MeasuredStiffness:
+    """Measured complex-stiffness points for a fit (the format of :mod:`hdm_mj.measured`, or a lab
+    export through its ``columns`` mapping)."""
+    return MeasuredStiffness.of(_read.read_stiffness_csv(path, columns=columns))
 
 
 def read_time_histories(paths) -> MeasuredStiffness:

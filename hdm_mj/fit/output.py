@@ -23,6 +23,7 @@ import numpy as np
 import tomlkit
 
 from ..units import column_name, in_unit
+from .statistics import WEAK_FACTOR
 
 __all__ = ["fit_table", "fit_csv_text", "summary", "fitted_toml", "residual_columns", "FIT_COLUMNS"]
 
@@ -33,33 +34,73 @@ def _g(v: float) -> str:
     return f"{v:.6g}" if math.isfinite(v) else ""
 
 
+def _has_interval(status: str) -> bool:
+    """Whether a parameter of this status gets its interval as numbers (not when it is unidentifiable,
+    held by a bound or from a failed fit: its interval would describe a point that is not a fit)."""
+    return status in ("ok", "weakly determined")
+
+
 def fit_table(res) -> list[dict]:
     """Rows of ``fit.csv`` (strings, engineering units)."""
     rows = []
     for j, (p, status) in enumerate(zip(res.params, res.status())):
-        finite = status != "not identifiable"
+        finite = _has_interval(status)
         rows.append({"parameter": p.key, "value": f"{res.values[j]:.9g}", "unit": p.display_unit,
                      "ci_low": _g(res.ci_low[j]) if finite else "", "ci_high": _g(res.ci_high[j]) if finite else "",
                      "start": f"{p.start:.9g}", "bounds": f"{p.lower:.6g}:{p.upper:.6g}", "status": status})
     return rows
 
 
-def _interval(res, j) -> str:
+_NO_INTERVAL = {"at bound": "no interval: held by a bound", "fit failed": "no interval: the fit failed its quality gate"}
+
+
+def _interval(res, j, status: str = "ok") -> str:
+    if status in _NO_INTERVAL:
+        return _NO_INTERVAL[status]
     if not math.isfinite(res.ci_high[j]) or not math.isfinite(res.ci_low[j]):
         return "no interval: not identifiable from these data"
     return f"95 % interval {res.ci_low[j]:.6g} .. {res.ci_high[j]:.6g}"
 
 
+def _weak_note(res, weak) -> str:
+    """All weakly determined combinations as one note in plain words: which parameters, how well
+    each is known, and how the least determined combination trades them off."""
+    keys = list(dict.fromkeys(k for c in weak for k in c.keys))
+    known = []
+    for j, p in enumerate(res.params):
+        if p.key in keys:
+            h = res.stats.z_half_width[j]
+            known.append(f"{p.key} (x/ {math.exp(h):.3g})" if p.log else f"{p.key} (+- {h:.3g} {p.display_unit})")
+    text = (f"the data determine {', '.join(known)} only loosely (95 %; more than a factor {WEAK_FACTOR:g} "
+            f"counts as loose)")
+    worst = max(weak, key=lambda c: c.factor)
+    if worst.compensation():
+        text += f"; they trade off against each other: {worst.compensation()}"
+    return (text + ". Fix one of them (from drawings or FE), or add data that see them separately (chamber "
+            "pressure, a rubber-only test, more amplitudes or frequencies)")
+
+
 def _findings(res) -> list[str]:
     lines = []
+    q = res.quality
+    if q is not None and not q.passed:
+        lines.append("FIT FAILED its quality gate (the values below describe no fit of these data):")
+        lines += [f"  - {p}" for p in q.problems(starts=res.starts_tried, method=res.method,
+                                                  global_search=bool(res.extras.get("global_search")))]
     if not res.converged:
         lines.append(f"WARNING: the optimiser stopped without converging: {res.message}")
     for c in res.stats.combinations:
-        lines.append(("NOT IDENTIFIABLE: " if c.kind == "unidentified" else "WEAK: ") + c.describe())
-    for p, s in zip(res.params, res.status()):
-        if s == "at bound":
-            lines.append(f"AT BOUND: {p.key} ended on a bound ({p.lower:g}..{p.upper:g} {p.display_unit}); its "
-                         f"interval assumes the bound is not there: widen the bounds or fix the parameter")
+        if c.kind == "unidentified":
+            lines.append("NOT IDENTIFIABLE: " + c.describe())
+    # a failed fit's residual is model error, not noise: the widths it gives say nothing, so no WEAK
+    weak = [c for c in res.stats.combinations if c.kind == "weak"] if q is None or q.residual_ok else []
+    if weak:
+        lines.append("WEAK: " + _weak_note(res, weak))
+    if q is None:
+        for p, s in zip(res.params, res.status()):
+            if s == "at bound":
+                lines.append(f"AT BOUND: {p.key} ended on a bound ({p.lower:g}..{p.upper:g} {p.display_unit}); its "
+                             f"interval assumes the bound is not there: widen the bounds or fix the parameter")
     return lines
 
 
@@ -71,11 +112,14 @@ def summary(res) -> str:
            f"  residual norm {res.residual_norm:.4g}, rms relative error of K* {100 * res.rms_relative_error:.3g} %, "
            f"{res.n_evaluations} model evaluations, {res.seconds:.1f} s"
            + (f", {res.starts_tried} starts" if res.starts_tried > 1 else ""),
-           f"  Jacobian rank {res.stats.rank} of {len(res.params)}, condition {res.stats.condition:.3g}", ""]
+           f"  Jacobian rank {res.stats.rank} of {len(res.params)}, condition {res.stats.condition:.3g}"]
+    if res.quality is not None and res.quality.passed:
+        out.append(f"  quality gate: {res.quality.describe_test()}; no parameter on a bound")
+    out.append("")
     w = max(len(p.key) for p in res.params)
     out.append(f"  {'parameter':<{w}}  {'value':>12}  {'unit':<10} {'95 % interval':<27} {'start':>11}  status")
     for j, (p, s) in enumerate(zip(res.params, res.status())):
-        ci = (f"{res.ci_low[j]:.5g} .. {res.ci_high[j]:.5g}" if s != "not identifiable" else "-")
+        ci = (f"{res.ci_low[j]:.5g} .. {res.ci_high[j]:.5g}" if _has_interval(s) else "-")
         out.append(f"  {p.key:<{w}}  {res.values[j]:>12.6g}  {p.display_unit:<10} {ci:<27} {p.start:>11.5g}  {s}")
     corr = res.stats.correlation
     strong = [(res.params[a].key, res.params[b].key, corr[a, b]) for a in range(len(res.params))
@@ -95,7 +139,7 @@ def fitted_toml(res) -> str:
         for k, v in res.document.items():
             doc[k] = v
     for j, (p, status) in enumerate(zip(res.params, res.status())):
-        note = f"fitted ({status}): {_interval(res, j)}" + (f" ({p.display_unit})" if not p.is_scale else "")
+        note = f"fitted ({status}): {_interval(res, j, status)}" + (f" ({p.display_unit})" if not p.is_scale else "")
         for t in p.targets:
             node = doc
             fitted = res.document

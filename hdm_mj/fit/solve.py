@@ -6,7 +6,10 @@ deviations), in the optimiser's variables z = log(value) for positive parameters
 a forward difference during the search and a central one at the optimum, where the statistics are
 read (:mod:`.statistics`). ``starts > 1`` adds starts spread over the bounds (a scrambled Halton
 sequence in z; starts where the mount is invalid are skipped), ``global_search=True`` runs ``scipy.optimize.differential_evolution`` over the
-bounds first; the best optimum is kept.
+bounds first; the best optimum is kept. By default (``starts=None``) the given start runs alone and
+the spread starts follow, one at a time up to :data:`AUTO_STARTS` in all, only while the best
+optimum fails the quality gate (:mod:`.quality`: a residual far above the noise, a parameter on a
+bound), so a good start costs one local fit and a poor one still ends at the data's optimum.
 """
 
 from __future__ import annotations
@@ -25,11 +28,15 @@ from ..errors import ParameterError
 from ..mount import MountModel
 from ..mount.params import bundled_mounts
 from .evaluate import Cases, FitError, MountEvaluator
-from .keys import FreeParameter, free_parameters, parse_bounds
+from .keys import FreeParameter, free_parameters, key_list, parse_bounds
 from .measured import MeasuredStiffness
+from .quality import DEFAULT_NOISE, FitQuality, fit_quality
 from .statistics import WEAK_FACTOR, FitStatistics, fit_statistics
 
-__all__ = ["fit_mount", "FitResult", "read_start", "FD_STEP"]
+__all__ = ["fit_mount", "FitResult", "read_start", "FD_STEP", "AUTO_STARTS"]
+
+#: starts tried at most by default (the given one, then spread ones while the fit fails its gate)
+AUTO_STARTS = 8
 
 #: forward-difference step in z (relative step of a log-scaled parameter); the time method's K*
 #: carries ~1e-8 of integration error, so it needs the larger step
@@ -87,6 +94,12 @@ class FitResult:
     seconds: float
     starts_tried: int = 1
     extras: dict = field(default_factory=dict)
+    quality: FitQuality | None = None
+
+    @property
+    def trusted(self) -> bool:
+        """The optimiser converged, every parameter is identifiable and the quality gate passed."""
+        return self.converged and self.identifiable and (self.quality is None or self.quality.passed)
 
     @property
     def residual_norm(self) -> float:
@@ -98,6 +111,9 @@ class FitResult:
         return float(np.sqrt(np.mean(self.measured.point_errors(self.K_fit)["rel_complex"] ** 2)))
 
     def at_bound(self) -> np.ndarray:
+        """Parameters held by a bound (see :data:`.quality.BOUND_TOLERANCE`)."""
+        if self.quality is not None:
+            return np.array([p.key in self.quality.at_bound for p in self.params])
         lo = np.array([p.lower for p in self.params])
         hi = np.array([p.upper for p in self.params])
         return (self.values <= lo * (1 + 1e-6) + 1e-300) | (self.values >= hi * (1 - 1e-6))
@@ -110,13 +126,15 @@ class FitResult:
                          for p, h, v in zip(self.params, half, self.values)])
 
     def status(self) -> list[str]:
-        """Per parameter: 'ok', 'at bound', 'not identifiable', or 'weakly determined'."""
+        """Per parameter: 'ok', 'at bound', 'not identifiable', 'weakly determined', or 'fit failed'
+        (the residual is far above the noise: no value of such a fit is 'ok')."""
         out = []
         bound, weak = self.at_bound(), self.weak()
+        failed = self.quality is not None and not self.quality.residual_ok
         for j, p in enumerate(self.params):
             kinds = {c.kind for c in self.stats.involved(p.key)}
             out.append("not identifiable" if "unidentified" in kinds else "at bound" if bound[j]
-                       else "weakly determined" if weak[j] else "ok")
+                       else "fit failed" if failed else "weakly determined" if weak[j] else "ok")
         return out
 
     @property
@@ -240,17 +258,26 @@ def _starts(params, z0, lo, hi, n, seed):
     return [z0, *(lo + pts * (hi - lo))]
 
 
-def fit_mount(measured: MeasuredStiffness, start, free, *, bounds=None, method: str = "time", starts: int = 1,
+def fit_mount(measured: MeasuredStiffness, start, free, *, bounds=None, method: str = "time", starts: int | None = None,
               global_search: bool = False, rubber_table: dict | None = None, max_evaluations: int = 400,
-              seed: int = 0) -> FitResult:
+              seed: int = 0, noise: float = DEFAULT_NOISE) -> FitResult:
     """Fit the ``free`` keys of the ``start`` mount (bundled name, TOML path, or a parsed document)
     to ``measured``; returns a :class:`FitResult`.
 
     ``bounds``: {key: (lo, hi)} or ``["KEY=LO:HI", ...]`` in each parameter's unit (as in the start
     file). ``rubber_table``: a ``[rubber.dynamic]`` section (:func:`.read_rubber_table`) that replaces
     the start's before the fit. ``method``: ``"time"`` (rig time-domain sweep, amplitude dependent) or
-    ``"linear"`` (linearisation; exact for a linear mount).
+    ``"linear"`` (linearisation; exact for a linear mount). ``starts``: how many starts (the given
+    one and spread ones), or None (default): spread starts only while the fit fails its quality
+    gate, up to :data:`AUTO_STARTS`. ``noise``: the relative noise of K* the gate assumes where the
+    data carry no standard deviations (:mod:`.quality`); ``result.quality`` holds its findings.
     """
+    if not (isinstance(noise, (int, float)) and math.isfinite(noise) and 0 < noise < 1):
+        raise ParameterError(f"fit_mount: noise = {noise!r}: expected the relative noise of K* as a fraction "
+                             f"between 0 and 1 (0.02 for 2 %)")
+    if starts is not None and (isinstance(starts, bool) or not isinstance(starts, int) or starts < 1):
+        raise ParameterError(f"fit_mount: starts = {starts!r}: expected a whole number >= 1, or None (spread starts "
+                             f"while the fit fails its quality gate)")
     t0 = time.perf_counter()
     if isinstance(start, dict):
         doc, text, label = start, "", "the start document"
@@ -259,9 +286,10 @@ def fit_mount(measured: MeasuredStiffness, start, free, *, bounds=None, method: 
     if rubber_table is not None:
         doc = {**doc, "rubber": {**doc.get("rubber", {}), "dynamic": {**doc.get("rubber", {}).get("dynamic", {}),
                                                                       **rubber_table}}}
-    if isinstance(bounds, (list, tuple)):
-        bounds = parse_bounds(bounds)
-    params = free_parameters(doc, list(free), bounds=bounds, where=label)
+    free = key_list(free, where="fit_mount", option="free", example="track.resistance")
+    if isinstance(bounds, (list, tuple, str)):
+        bounds = parse_bounds(bounds, where="fit_mount: bounds")
+    params = free_parameters(doc, free, bounds=bounds, where=label)
     if 2 * len(measured) <= len(params):
         raise FitError(f"{measured.source}: {len(measured)} points give {2 * len(measured)} residuals, not enough "
                        f"for {len(params)} free parameters")
@@ -273,18 +301,24 @@ def fit_mount(measured: MeasuredStiffness, start, free, *, bounds=None, method: 
     z0 = np.array([p.to_internal(v) for p, v in zip(params, v0)])
     problem = _Problem(ev, measured, params, FD_STEP[method], lo, hi)
     ev.stiffness(v0)  # an invalid start is an error, not a penalty
-    candidates = _starts(params, z0, lo, hi, starts, seed)
+    auto = starts is None
+    candidates = _starts(params, z0, lo, hi, AUTO_STARTS if auto else starts, seed)
     if global_search:
         de = differential_evolution(lambda z: float(np.sum(problem.residual(z) ** 2)), list(zip(lo, hi)), seed=seed,
                                     polish=False, maxiter=20, popsize=8, tol=1e-6, init="sobol")
-        candidates.append(de.x)
-    best = None
+        candidates.insert(1, de.x)
+    gate_noise = None if measured.sd is not None else float(noise)
+    dof = len(measured.residual(problem.measured_response)) - len(params)
+    best, tried = None, 0
     for zc in candidates:
         if not problem.valid(zc):
             continue  # a spread start where the mount is invalid
         sol = _least_squares(problem, zc, max_evaluations)
+        tried += 1
         if best is None or sol.cost < best.cost:
             best = sol
+        if auto and fit_quality(best.fun, dof, params, best.x, lo, hi, noise=gate_noise).passed:
+            break
     z = best.x
     values = _values(params, z)
     response = ev.stiffness(values)
@@ -298,8 +332,9 @@ def fit_mount(measured: MeasuredStiffness, start, free, *, bounds=None, method: 
         if not math.isfinite(st.z_half_width[j]):
             ci_lo[j], ci_hi[j] = (0.0, math.inf) if p.log else (-math.inf, math.inf)
     fitted_doc = ev.document(values)
+    quality = fit_quality(r, dof, params, z, lo, hi, noise=gate_noise)
     return FitResult(measured, params, values, ci_lo, ci_hi, st, ev.model(values), fitted_doc, text, label, method,
                      K, r, float(best.cost), bool(best.status > 0), str(best.message), ev.n_evaluations,
-                     time.perf_counter() - t0, len(candidates),
+                     time.perf_counter() - t0, tried,
                      {"invalid_trials": problem.invalid_trials, "rubber_table": rubber_table,
-                      "structures": len(ev.structures)})
+                      "structures": len(ev.structures), "global_search": global_search}, quality)

@@ -39,8 +39,8 @@ class Combination:
     singular_ratio: float  # its singular value over the largest
     factor: float  # how far (x or /) the lead parameter may move along it at 95 % (inf when unidentified)
 
-    def describe(self) -> str:
-        """One line an engineer reads: which parameters, and how they compensate each other."""
+    def compensation(self) -> str:
+        """How the parameters compensate each other along the direction ("" for a single one)."""
         lead = int(np.argmax(np.abs(self.exponents)))
         moves = []
         for j, (k, e, lg) in enumerate(zip(self.keys, self.exponents, self.log)):
@@ -48,7 +48,14 @@ class Combination:
                 continue
             r = e / self.exponents[lead]
             moves.append(f"{k} x{2.0 ** r:.3g}" if lg else f"{k} by {r:+.3g} per unit of {self.keys[lead]}")
+        if not moves:
+            return ""
         lead_move = f"{self.keys[lead]} x2" if self.log[lead] else f"a change of {self.keys[lead]}"
+        return f"{lead_move} is compensated by {', '.join(moves)}"
+
+    def describe(self) -> str:
+        """One line an engineer reads: which parameters, and how they compensate each other."""
+        moves = self.compensation()
         if self.kind == "unidentified":
             head = "not separable from these data"
         else:
@@ -56,7 +63,7 @@ class Combination:
         if not moves:
             return (f"{self.keys[0]}: {head}; it has (almost) no effect on the fitted data: fix it, or add data "
                     f"where it matters")
-        return (f"{', '.join(self.keys)}: {head}: {lead_move} is compensated by {', '.join(moves)}; fix one of "
+        return (f"{', '.join(self.keys)}: {head}: {moves}; fix one of "
                 f"them (from drawings or FE) or add data that sees them separately (chamber pressure, a "
                 f"rubber-only test)")
 

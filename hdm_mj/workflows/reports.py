@@ -99,7 +99,7 @@ def _sweep_peaks(res) -> dict[str, list]:
 
 def sweep_report(run, out: OutputFolder, *, mount_spec) -> Path:
     """The report of a sweep (a :class:`~hdm_mj.workflows.sweep.SweepRun` whose files are written)."""
-    from ..record.measured import comparison_table
+    from ..record.measured import INTERPOLATION, comparison_table
     from .sweep import SWEEP_FIGURES
 
     res = run.result
@@ -124,10 +124,12 @@ def sweep_report(run, out: OutputFolder, *, mount_spec) -> Path:
     if run.measured is not None:
         cmp = comparison_table(run.measured, res.freq_hz, res.amp_m, res.preload_n, res.K)
         if len(cmp["freq_Hz"]):
-            rep.add_table(cmp, title=f"computed against measured ({run.measured.name}) at the points both have")
+            rep.add_table(cmp, title=f"computed against measured ({run.measured.name}) at the points the computed "
+                                     f"curves cover (model: a computed case, or interpolated: {INTERPOLATION})")
         else:
-            rep.add_text(f"None of the {len(run.measured)} measured points of {run.measured.name} is a computed case "
-                         f"(frequency, amplitude and preload to 0.1 %); they are drawn on the figures only.", note=True)
+            rep.add_text(f"None of the {len(run.measured)} measured points of {run.measured.name} lies on the computed "
+                         f"curves (its amplitude and preload to 0.1 %, its frequency within the computed range); they "
+                         f"are drawn on the figures only.", note=True)
     rep.add_csv(run.files["sweep.csv"], title="every case")
     inputs = [("mount parameter set", mount_file(mount_spec))]
     if run.measured is not None:
