@@ -66,13 +66,14 @@ def _weak_note(res, weak) -> str:
     """All weakly determined combinations as one note in plain words: which parameters, how well
     each is known, and how the least determined combination trades them off."""
     keys = list(dict.fromkeys(k for c in weak for k in c.keys))
+    loose = [p.key for p, w in zip(res.params, res.weak()) if w and p.key in keys] or keys
     known = []
     for j, p in enumerate(res.params):
-        if p.key in keys:
+        if p.key in loose:
             h = res.stats.z_half_width[j]
             known.append(f"{p.key} (x/ {math.exp(h):.3g})" if p.log else f"{p.key} (+- {h:.3g} {p.display_unit})")
-    text = (f"the data determine {', '.join(known)} only loosely (95 %; more than a factor {WEAK_FACTOR:g} "
-            f"counts as loose)")
+    text = (f"the data determine {', '.join(known)} only loosely (95 % intervals wider than a factor "
+            f"{WEAK_FACTOR:g})")
     worst = max(weak, key=lambda c: c.factor)
     if worst.compensation():
         text += f"; they trade off against each other: {worst.compensation()}"

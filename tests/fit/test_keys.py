@@ -22,7 +22,7 @@ KUP = "upper_chamber.stiffness_added+upper_chamber.stiffness_removed"
 def test_a_quantity_key_is_fitted_in_the_unit_of_the_start_file():
     (p,) = free_parameters(LUMPED, ["rubber.stiffness"])
     assert (p.unit, p.start, p.log, p.is_scale) == ("N/mm", 250.0, True, False)
-    assert (p.lower, p.upper) == (25.0, 2500.0)  # a factor 10 either way by default
+    assert (p.lower, p.upper) == (2.5, 25000.0)  # a factor 100 either way by default
     doc = apply_values(LUMPED, [p], [300.0])
     assert doc["rubber"]["stiffness"] == "300 N/mm"
     assert parse_mount(doc, where="t").rubber_stiffness == pytest.approx(3e5, rel=1e-12)
