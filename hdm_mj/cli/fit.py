@@ -56,9 +56,10 @@ def run_fit_command(args) -> int:
     print(res.summary())
     finish_output(out, run.files.values())
     if not res.trusted:
-        what = ("failed its quality gate" if res.quality is not None and not res.quality.passed
-                else "did not converge" if not res.converged else "left parameters that the data cannot identify")
-        print(f"hdm-mj fit: the fit {what} (see above); the files are written with those values flagged",
-              file=sys.stderr)
+        what = [w for w, bad in (("failed its quality gate", res.quality is not None and not res.quality.passed),
+                                 ("did not converge", not res.converged),
+                                 ("left parameters that the data cannot identify", not res.identifiable)) if bad]
+        print(f"hdm-mj fit: the fit {', '.join(what[:-1]) + ' and ' if len(what) > 1 else ''}{what[-1]} (see above); "
+              f"the files are written with those values flagged", file=sys.stderr)
         return 3
     return 0

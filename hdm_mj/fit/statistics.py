@@ -134,7 +134,8 @@ def fit_statistics(J: np.ndarray, r: np.ndarray, keys: list[str], log: list[bool
         if kind is None:
             continue
         combos.append(Combination(kind, tuple(k for k, b in zip(keys, big) if b), tuple(e[big]),
-                                  tuple(lg for lg, b in zip(log, big) if b), float(ratio[i]), math.exp(width)))
+                                  tuple(lg for lg, b in zip(log, big) if b), float(ratio[i]),
+                                  math.exp(width) if width < 700 else math.inf))  # a factor beyond 1e304 is none
         if kind == "unidentified":
             half[big] = math.inf
     with np.errstate(invalid="ignore", divide="ignore"):

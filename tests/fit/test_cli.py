@@ -17,14 +17,15 @@ from hdm_mj.rig import sweep
 
 DATA = "examples/data/fit_measured_lumped.csv"
 START = "examples/data/fit_start_lumped.toml"
-FREE = "rubber.stiffness,rubber.damping,upper_chamber.compliance,track.inertance,track.resistance"
+FREE = "rubber.stiffness,rubber.damping,upper_chamber.compliance,track.inertance,track.resistance,track.quadratic_resistance"
 
 
 @pytest.fixture(scope="module")
 def fitted(tmp_path_factory):
+    # the README's fit (time method: the example's data depend on amplitude, which the linear method
+    # cannot see, and its quality gate fails such a fit)
     out = tmp_path_factory.mktemp("fit")
-    rc = main(["fit", DATA, "--mount", START, "--free", FREE, "--method", "linear", "--out", str(out),
-               "--bounds", "rubber.damping=1:1000"])
+    rc = main(["fit", DATA, "--mount", START, "--free", FREE, "--out", str(out), "--bounds", "rubber.damping=1:1000"])
     return rc, out
 
 
@@ -52,17 +53,18 @@ def test_the_fitted_file_is_a_mount_like_any_other(fitted):
     assert m.params.track_resistance == pytest.approx(rows["track.resistance"], rel=1e-8)
     assert m.params.piston_area == pytest.approx(5e-3)  # not free: as in the start
     data = read_stiffness_csv(DATA)
-    res = sweep(m, np.unique(data.freq_hz)[::5], [1e-4], [600.0], method="linear")
+    res = sweep(m, np.unique(data.freq_hz)[::5], [1e-4], [600.0], method="time")
     fitted_cols = list(csv.DictReader(open(out / "residuals.csv")))
     by_freq = {float(r["freq_Hz"]): float(r["K_abs_fitted_N_per_mm"]) for r in fitted_cols
                if r["amp_mm"] == "0.1" and r["preload_N"] == "600"}
     for f, k in zip(res.freq_hz, res.k_abs):
-        assert k / 1e3 == pytest.approx(by_freq[f], rel=1e-6)
+        assert k / 1e3 == pytest.approx(by_freq[f], rel=1e-5)  # the rig's tolerance (rtol 1e-5)
 
 
 def test_an_unidentifiable_set_exits_3_with_the_files_flagged(tmp_path, capsys):
     free = "piston.area,upper_chamber.compliance,lower_chamber.compliance,track.inertance,track.resistance"
-    rc = main(["fit", DATA, "--mount", START, "--free", free, "--method", "linear", "--out", str(tmp_path)])
+    rc = main(["fit", DATA, "--mount", START, "--free", free, "--method", "linear", "--starts", "1", "--out",
+               str(tmp_path)])
     assert rc == 3
     cap = capsys.readouterr()
     assert "NOT IDENTIFIABLE" in cap.out and "cannot identify" in cap.err
