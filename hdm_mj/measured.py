@@ -233,10 +233,13 @@ def column_map(spec, *, where: str = "--columns") -> ColumnMap | None:
             doc = tomllib.loads(text)
         except tomllib.TOMLDecodeError as exc:
             raise MeasuredDataError(f"{path}: not valid TOML: {exc}") from None
-        doc = doc.get("columns", doc) if isinstance(doc.get("columns"), dict) else doc
         where = str(path)
         extra = {k: doc.pop(k) for k in ("separator", "decimal") if k in doc}
-        entries = doc
+        entries = doc.pop("columns") if isinstance(doc.get("columns"), dict) else doc
+        if entries is not doc and doc:
+            raise MeasuredDataError(f"{path}: key(s) {', '.join(doc)} outside [columns]; expected the roles in "
+                                    f"[columns] (or at the top level), separator and decimal at the top level")
+        extra.update({k: entries.pop(k) for k in ("separator", "decimal") if k in entries})
     elif isinstance(spec, str):
         entries = {}
         for part in (p for p in spec.split(",") if p.strip()):
@@ -320,6 +323,9 @@ def _apply_map(t: _Rows, cmap: ColumnMap) -> _MappedRows:
         unit = m.group(2).strip() if m else None
         if header is None and m:
             header = by_norm.get(_norm(m.group(1)))
+        if header is None:  # the header carries its own unit: "Phase" names "Phase [rad]"
+            named = [h for h in t.header if (hm := _SPEC.match(h)) and _norm(hm.group(1)) == _norm(m.group(1) if m else text)]
+            header = named[0] if len(named) == 1 else None
         label = f"{role} = {text!r}"
         if header is None and _CONSTANT.match(text):
             try:

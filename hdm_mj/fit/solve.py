@@ -317,7 +317,9 @@ def fit_mount(measured: MeasuredStiffness, start, free, *, bounds=None, method: 
         tried += 1
         if best is None or sol.cost < best.cost:
             best = sol
-        if auto and fit_quality(best.fun, dof, params, best.x, lo, hi, noise=gate_noise).passed:
+        # with --global the evolution's best is always polished, even when the given start passes
+        if auto and tried >= 1 + global_search and fit_quality(best.fun, dof, params, best.x, lo, hi,
+                                                                noise=gate_noise).passed:
             break
     z = best.x
     values = _values(params, z)

@@ -19,17 +19,35 @@ __all__ = ["comparison_table", "comparison_line", "INTERPOLATION", "COMPUTED", "
 
 COMPUTED, INTERPOLATED = "computed", "interpolated"
 #: how the computed curve is read between its frequencies (said wherever interpolated points are)
-INTERPOLATION = ("linear in log frequency of log |K*| and of the loss angle, between the two neighbouring computed "
-                 "frequencies at the point's amplitude and preload")
+INTERPOLATION = ("a cubic spline in log frequency through log |K*| and the loss angle of the computed frequencies at "
+                 "the point's amplitude and preload (linear where a curve has fewer than 4)")
+
+
+def _curve(f, k):
+    """log |K*| and the unwrapped loss angle of one computed curve as functions of log f: cubic
+    spline and linear interpolation (their difference says how far to trust the spline there)."""
+    from scipy.interpolate import CubicSpline
+
+    x, mag, ang = np.log(f), np.log(np.abs(k)), np.unwrap(np.angle(k))
+
+    def linear(xq):
+        return np.exp(np.interp(xq, x, mag) + 1j * np.interp(xq, x, ang))
+
+    if len(f) < 4:
+        return linear, linear
+    cm, ca = CubicSpline(x, mag), CubicSpline(x, ang)
+    return (lambda xq: np.exp(cm(xq) + 1j * ca(xq))), linear
 
 
 def _model_at(measured: MeasuredStiffness, freq_hz, amp_m, preload_n, K):
-    """Per measured point: the computed K* there (or NaN), how it was had, and the index of the
-    computed case where it is one."""
+    """Per measured point: the computed K* there (or NaN), how it was had (``computed``,
+    ``interpolated`` or ""), and where interpolated the relative difference of the spline from
+    linear interpolation."""
     freq_hz, amp_m, preload_n, K = (np.asarray(v) for v in (freq_hz, amp_m, preload_n, K))
     n = len(measured)
     Kc = np.full(n, np.nan + 0j)
     how = np.array([""] * n, dtype=object)
+    spread = np.full(n, np.nan)
     for i in range(n):
         same = (np.isclose(amp_m, measured.amp_m[i], rtol=MATCH_RTOL, atol=0.0)
                 & np.isclose(preload_n, measured.preload_n[i], rtol=MATCH_RTOL, atol=1e-9))
@@ -43,24 +61,24 @@ def _model_at(measured: MeasuredStiffness, freq_hz, amp_m, preload_n, K):
         if hit.size:
             Kc[i], how[i] = k[hit[0]], COMPUTED
             continue
-        if not (f[0] < fm < f[-1]) or not np.all(np.isfinite(k)):
-            continue
-        j = int(np.searchsorted(f, fm))
-        # between neighbours: |K*| and the loss angle vary smoothly in log f, K' and K'' may change sign
-        u = (np.log(fm) - np.log(f[j - 1])) / (np.log(f[j]) - np.log(f[j - 1]))
-        mag = np.exp((1 - u) * np.log(abs(k[j - 1])) + u * np.log(abs(k[j])))
-        a0, a1 = np.angle(k[j - 1]), np.angle(k[j])
-        a1 = a0 + np.angle(np.exp(1j * (a1 - a0)))  # the shorter way round
-        Kc[i], how[i] = mag * np.exp(1j * ((1 - u) * a0 + u * a1)), INTERPOLATED
-    return Kc, how
+        good = np.isfinite(k) & (np.abs(k) > 0)
+        f, k = f[good], k[good]
+        if len(f) < 2 or not (f[0] < fm < f[-1]):
+            continue  # outside the computed curve: never extrapolated
+        spline, linear = _curve(f, k)
+        Kc[i], how[i] = spline(np.log(fm)), INTERPOLATED
+        spread[i] = abs(Kc[i] - linear(np.log(fm))) / abs(Kc[i])
+    return Kc, how, spread
 
 
 def comparison_table(measured: MeasuredStiffness, freq_hz, amp_m, preload_n, K) -> dict[str, np.ndarray]:
     """Measured against computed at every measured point the computed cases cover (computed cases
     given as arrays, SI): columns in engineering units, the |K*| error in % of the measured, the
     loss-angle difference, and ``model``: ``computed`` (a computed case) or ``interpolated`` (see
-    :data:`INTERPOLATION`); each point's line in the measured file."""
-    Kc_all, how_all = _model_at(measured, freq_hz, amp_m, preload_n, K)
+    :data:`INTERPOLATION`), with ``interpolation_spread_pct``, how far the spline is from linear
+    interpolation there (a rough measure of the interpolation's error; empty at computed cases);
+    each point's line in the measured file."""
+    Kc_all, how_all, spread_all = _model_at(measured, freq_hz, amp_m, preload_n, K)
     i = np.flatnonzero(how_all != "")
     Km, Kc = measured.K[i], Kc_all[i]
     return {
@@ -71,7 +89,8 @@ def comparison_table(measured: MeasuredStiffness, freq_hz, amp_m, preload_n, K) 
         column_name("K_abs_error", "%"): in_unit(np.abs(Kc) / np.abs(Km) - 1, "%"),
         "loss_angle_measured_deg": np.degrees(np.angle(Km)), "loss_angle_model_deg": np.degrees(np.angle(Kc)),
         "loss_angle_difference_deg": np.degrees(np.angle(Kc / Km)),
-        "model": how_all[i].astype(str), "line": np.asarray(measured.lines)[i],
+        "model": how_all[i].astype(str), column_name("interpolation_spread", "%"): in_unit(spread_all[i], "%"),
+        "line": np.asarray(measured.lines)[i],
     }
 
 
@@ -98,7 +117,10 @@ def comparison_line(measured: MeasuredStiffness, cmp: dict) -> str:
     if interp.any():
         where = (f"lines {_ranges(cmp['line'][interp])}" if np.all(cmp["line"][interp] > 0)
                  else f"{int(interp.sum())} points")
-        line += f", {int(interp.sum())} interpolated on the computed curve ({where}; {INTERPOLATION})"
+        spread = np.nanmax(cmp[column_name("interpolation_spread", "%")][interp])
+        line += (f", {int(interp.sum())} interpolated on the computed curve ({where}; {INTERPOLATION}; it differs "
+                 f"from linear interpolation by up to {spread:.2g} %: where that is not small against the differences "
+                 f"below, compute at the measured frequencies)")
     if n < len(measured):
         line += (f", {len(measured) - n} outside the computed frequencies of their amplitude and preload (not "
                  f"compared)")

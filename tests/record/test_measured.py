@@ -113,6 +113,97 @@ def test_points_match_to_a_tenth_of_a_percent_and_compare_with_the_model(tmp_pat
     assert m.point(10.0, 1e-3, 800.0) == 0 and m.point(10.1, 1e-3, 800.0) is None and m.point(20, 1e-3, 0.0) is None
     cmp = comparison_table(m, np.array([10.0, 50.0]), np.array([1e-3, 1e-3]), np.array([800.0, 800.0]),
                            np.array([300e3 * np.exp(1j * np.radians(40.0)), 1e5]))
-    assert list(cmp["freq_Hz"]) == [10.005]
+    assert list(cmp["freq_Hz"]) == [10.005, 20.0] and list(cmp["model"]) == ["computed", "interpolated"]
     assert cmp["K_abs_error_pct"][0] == pytest.approx(100 * (300 / 330 - 1))
     assert cmp["loss_angle_difference_deg"][0] == pytest.approx(-4.0)
+    # two computed frequencies: linear in log f of log |K*| and of the angle (by hand: u = log 2 / log 5)
+    u = np.log(2.0) / np.log(5.0)
+    assert cmp["K_abs_model_N_per_mm"][1] == pytest.approx(300.0 ** (1 - u) * 100.0 ** u)
+    assert cmp["loss_angle_model_deg"][1] == pytest.approx(40.0 * (1 - u))
+
+
+def test_measured_points_between_computed_frequencies_are_compared_on_the_interpolated_curve():
+    """Issue 24 item 8: 44 measured points against a 40-frequency sweep were compared at the 2 that
+    coincide. Reference: the linear mount's exact K* at the measured frequencies (its closed-form
+    linearisation), so every difference is the interpolation's; points outside the computed
+    frequencies are counted, never extrapolated."""
+    from hdm_mj.measured import MeasuredStiffness
+    from hdm_mj.mount import load_model
+    from hdm_mj.record.measured import comparison_line
+    from hdm_mj.rig import sweep
+
+    model = load_model("tests/data/lumped_notes.toml")
+    res = sweep(model, np.geomspace(1.0, 100.0, 40), [1e-3], [800.0], method="linear")
+    f = np.geomspace(0.8, 120.0, 44)
+    m = MeasuredStiffness("lab.csv", f, np.full(44, 1e-3), np.full(44, 800.0), model.linear_complex_stiffness(f, 800.0),
+                          np.arange(2, 46))
+    cmp = comparison_table(m, res.freq_hz, res.amp_m, res.preload_n, res.K)
+    assert len(cmp["freq_Hz"]) == 40 and list(cmp["model"]).count("interpolated") == 38
+    assert np.abs(cmp["K_abs_error_pct"]).max() < 0.5 and np.abs(cmp["loss_angle_difference_deg"]).max() < 1.0
+    line = comparison_line(m, cmp)
+    assert "2 at computed cases, 38 interpolated" in line and "cubic spline in log frequency" in line
+    assert "4 outside the computed frequencies" in line and "lines 4-9, 12-43" in line
+
+
+LAB = ("Frequency [Hz];Displacement p-p (mm);Preload [kN];Kdyn;Phase [rad];Temp\n"
+       "10,0;2,0;0,8;330,0;0,76794487;23,1\n20,0;2,0;0,8;300,0;0,52359878;23,4\n")
+LAB_MAP = ("separator=semicolon,decimal=comma,freq=Frequency [Hz],amp_pp=Displacement p-p (mm),preload=Preload [kN],"
+           "K_abs=Kdyn[kN/m],loss_angle=Phase [rad]")
+
+
+def test_a_lab_export_reads_through_a_column_map(tmp_path):
+    """A lab export (semicolons, decimal commas, peak-to-peak in mm, kN, kN/m, radians) read through
+    --columns text or a TOML file gives the same points as the standard file (its reference,
+    written by hand in the tool's own layout and units)."""
+    (tmp_path / "lab.csv").write_text(LAB)
+    (tmp_path / "std.csv").write_text(HEADER + "10,1,800,330,44\n20,1,800,300,30\n")
+    std = read_stiffness_csv(tmp_path / "std.csv")
+    (tmp_path / "map.toml").write_text('separator = ";"\ndecimal = ","\n[columns]\nfreq = "Frequency [Hz]"\n'
+                                       'amp_pp = "Displacement p-p (mm)"\npreload = "Preload[kN]"\n'
+                                       'K_abs = "Kdyn [kN/m]"\nloss_angle = "Phase"\n')
+    for columns in (LAB_MAP, str(tmp_path / "map.toml")):
+        lab = read_stiffness_csv(tmp_path / "lab.csv", columns=columns)
+        np.testing.assert_allclose(lab.K, std.K, rtol=1e-8)
+        np.testing.assert_allclose(lab.amp_m, std.amp_m)
+        np.testing.assert_allclose(lab.preload_n, std.preload_n)
+        assert list(lab.lines) == [2, 3]
+    one = read_stiffness_csv(tmp_path / "lab.csv", columns=LAB_MAP.replace("preload=Preload [kN]", "preload=0.8 kN"))
+    np.testing.assert_allclose(one.preload_n, [800.0, 800.0])
+
+
+@pytest.mark.parametrize("columns, needles", [
+    (LAB_MAP.replace("Kdyn[kN/m]", "Kdyn"), ["K_abs = 'Kdyn'", "give the column's unit"]),
+    (LAB_MAP.replace("Kdyn[kN/m]", "Kdyn[mm]"), ["'mm' is not a unit of K_abs"]),
+    (LAB_MAP.replace("Kdyn[kN/m]", "Kdin[kN/m]"), ["no column 'Kdin'", "columns present: Frequency [Hz]"]),
+    (LAB_MAP + ",temp=Temp[degC]", ["unknown role 'temp'"]),
+    (LAB_MAP + ",amp=1 mm", ["amp (half the peak-to-peak) or amp_pp"]),
+    ("separator=semicolon,freq", ["'freq': expected ROLE=HEADER[UNIT]"]),
+    (LAB_MAP.replace("decimal=comma,", ""), ["line 2, column Frequency [Hz] = '10,0': expected a number"]),
+])
+def test_a_bad_column_map_is_one_message_naming_it(tmp_path, columns, needles):
+    """Each mistake in a mapping: one MeasuredDataError naming the role, the header or unit given."""
+    (tmp_path / "lab.csv").write_text(LAB)
+    with pytest.raises(MeasuredDataError) as exc:
+        read_stiffness_csv(tmp_path / "lab.csv", columns=columns)
+    for needle in needles:
+        assert needle in str(exc.value)
+
+
+def test_a_lab_export_without_a_map_is_told_how_to_map_it(tmp_path):
+    """The old refusal (`missing column(s) freq_Hz ...`) gave no way on; now it names --columns."""
+    (tmp_path / "lab.csv").write_text("Frequency [Hz],Kdyn\n10,330\n")
+    with pytest.raises(MeasuredDataError, match="--columns freq=HEADER"):
+        read_stiffness_csv(tmp_path / "lab.csv")
+
+
+def test_sweep_measured_takes_a_column_map_and_interpolates(tmp_path, capsys):
+    """``sweep --measured LAB --columns ...`` end to end: the lab's 10 and 20 Hz points on a sweep
+    computed at 5, 15 and 30 Hz are both compared, interpolated, and the output says so."""
+    from hdm_mj.cli import main
+
+    (tmp_path / "lab.csv").write_text(LAB)
+    rc = main(["sweep", "tests/data/lumped_notes.toml", "--freq", "5,15,30", "--amp", "1", "--preload", "800",
+               "--method", "linear", "--measured", str(tmp_path / "lab.csv"), "--columns", LAB_MAP])
+    out = capsys.readouterr().out
+    assert rc == 0
+    assert "2 points from" in out and "0 at computed cases, 2 interpolated on the computed curve (lines 2-3" in out
