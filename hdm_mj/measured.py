@@ -269,8 +269,9 @@ def column_map(spec, *, where: str = "--columns") -> ColumnMap | None:
     for key, allowed in (("separator", _SEPARATORS), ("decimal", _DECIMALS)):
         if key in extra:
             if extra[key] not in allowed:
-                raise MeasuredDataError(f"{where}: {key} = {extra[key]!r}: expected one of "
-                                        f"{', '.join(map(repr, allowed))}")
+                words = [w for w in allowed if w.isalpha()]
+                raise MeasuredDataError(f"{where}: {key} = {extra[key]!r}: expected {', '.join(words[:-1])} or "
+                                        f"{words[-1]} (or the character itself)")
             extra[key] = allowed[extra[key]]
     if extra.get("separator", ",") == extra.get("decimal", ".") == ",":
         raise MeasuredDataError(f"{where}: decimal = ',' needs another separator (separator = ';')")
