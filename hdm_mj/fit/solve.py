@@ -300,7 +300,12 @@ def fit_mount(measured: MeasuredStiffness, start, free, *, bounds=None, method: 
     lo, hi = _z_bounds(params)
     z0 = np.array([p.to_internal(v) for p, v in zip(params, v0)])
     problem = _Problem(ev, measured, params, FD_STEP[method], lo, hi)
-    ev.stiffness(v0)  # an invalid start is an error, not a penalty
+    try:
+        ev.stiffness(v0)  # an invalid start is an error, not a penalty
+    except FitError as exc:
+        raise FitError(f"{exc} (this is the start itself: give a start closer to the mount"
+                       + (", or fit first with --method linear and start from its fitted.toml)" if method == "time"
+                          else ")")) from None
     auto = starts is None
     candidates = _starts(params, z0, lo, hi, AUTO_STARTS if auto else starts, seed)
     if global_search:
