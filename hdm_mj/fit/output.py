@@ -85,7 +85,7 @@ def _findings(res) -> list[str]:
     lines = []
     q = res.quality
     if q is not None and not q.passed:
-        lines.append("FIT FAILED its quality gate (the values below describe no fit of these data):")
+        lines.append("FIT FAILED its quality gate (the values above describe no fit of these data):")
         lines += [f"  - {p}" for p in q.problems(starts=res.starts_tried, method=res.method,
                                                   global_search=bool(res.extras.get("global_search")))]
     if not res.converged:
