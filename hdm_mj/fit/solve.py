@@ -258,6 +258,39 @@ def _starts(params, z0, lo, hi, n, seed):
     return [z0, *(lo + pts * (hi - lo))]
 
 
+def _check_options(noise, starts) -> None:
+    if not (isinstance(noise, (int, float)) and math.isfinite(noise) and 0 < noise < 1):
+        raise ParameterError(f"fit_mount: noise = {noise!r}: expected the relative noise of K* as a fraction "
+                             f"between 0 and 1 (0.02 for 2 %)")
+    if starts is not None and (isinstance(starts, bool) or not isinstance(starts, int) or starts < 1):
+        raise ParameterError(f"fit_mount: starts = {starts!r}: expected a whole number >= 1, or None (spread starts "
+                             f"while the fit fails its quality gate)")
+
+
+def _search(problem: _Problem, z0, starts, global_search: bool, seed: int, max_evaluations: int, passes):
+    """(best local optimum, local fits run) over the starts: ``starts`` of them, or with None the
+    given start and spread ones until the best ``passes`` the quality gate (with ``global_search``
+    the evolution's best is always polished, even when the given start passes)."""
+    auto = starts is None
+    candidates = _starts(problem.params, z0, problem.lo, problem.hi, AUTO_STARTS if auto else starts, seed)
+    if global_search:
+        de = differential_evolution(lambda z: float(np.sum(problem.residual(z) ** 2)),
+                                    list(zip(problem.lo, problem.hi)), seed=seed, polish=False, maxiter=20, popsize=8,
+                                    tol=1e-6, init="sobol")
+        candidates.insert(1, de.x)
+    best, tried = None, 0
+    for zc in candidates:
+        if not problem.valid(zc):
+            continue  # a spread start where the mount is invalid
+        sol = _least_squares(problem, zc, max_evaluations)
+        tried += 1
+        if best is None or sol.cost < best.cost:
+            best = sol
+        if auto and tried >= 1 + global_search and passes(best):
+            break
+    return best, tried
+
+
 def fit_mount(measured: MeasuredStiffness, start, free, *, bounds=None, method: str = "time", starts: int | None = None,
               global_search: bool = False, rubber_table: dict | None = None, max_evaluations: int = 400,
               seed: int = 0, noise: float = DEFAULT_NOISE) -> FitResult:
@@ -272,12 +305,7 @@ def fit_mount(measured: MeasuredStiffness, start, free, *, bounds=None, method: 
     gate, up to :data:`AUTO_STARTS`. ``noise``: the relative noise of K* the gate assumes where the
     data carry no standard deviations (:mod:`.quality`); ``result.quality`` holds its findings.
     """
-    if not (isinstance(noise, (int, float)) and math.isfinite(noise) and 0 < noise < 1):
-        raise ParameterError(f"fit_mount: noise = {noise!r}: expected the relative noise of K* as a fraction "
-                             f"between 0 and 1 (0.02 for 2 %)")
-    if starts is not None and (isinstance(starts, bool) or not isinstance(starts, int) or starts < 1):
-        raise ParameterError(f"fit_mount: starts = {starts!r}: expected a whole number >= 1, or None (spread starts "
-                             f"while the fit fails its quality gate)")
+    _check_options(noise, starts)
     t0 = time.perf_counter()
     if isinstance(start, dict):
         doc, text, label = start, "", "the start document"
@@ -306,26 +334,10 @@ def fit_mount(measured: MeasuredStiffness, start, free, *, bounds=None, method: 
         raise FitError(f"{exc} (this is the start itself: give a start closer to the mount"
                        + (", or fit first with --method linear and start from its fitted.toml)" if method == "time"
                           else ")")) from None
-    auto = starts is None
-    candidates = _starts(params, z0, lo, hi, AUTO_STARTS if auto else starts, seed)
-    if global_search:
-        de = differential_evolution(lambda z: float(np.sum(problem.residual(z) ** 2)), list(zip(lo, hi)), seed=seed,
-                                    polish=False, maxiter=20, popsize=8, tol=1e-6, init="sobol")
-        candidates.insert(1, de.x)
     gate_noise = None if measured.sd is not None else float(noise)
     dof = len(measured.residual(problem.measured_response)) - len(params)
-    best, tried = None, 0
-    for zc in candidates:
-        if not problem.valid(zc):
-            continue  # a spread start where the mount is invalid
-        sol = _least_squares(problem, zc, max_evaluations)
-        tried += 1
-        if best is None or sol.cost < best.cost:
-            best = sol
-        # with --global the evolution's best is always polished, even when the given start passes
-        if auto and tried >= 1 + global_search and fit_quality(best.fun, dof, params, best.x, lo, hi,
-                                                                noise=gate_noise).passed:
-            break
+    best, tried = _search(problem, z0, starts, global_search, seed, max_evaluations,
+                          lambda sol: fit_quality(sol.fun, dof, params, sol.x, lo, hi, noise=gate_noise).passed)
     z = best.x
     values = _values(params, z)
     response = ev.stiffness(values)
