@@ -45,7 +45,10 @@ def fit_overlay_figure(res, *, fig=None) -> Figure:
     fitted = _fitted(res)
     stiffness_figure(fitted, measured=res.measured, form="polar", fig=left)
     stiffness_figure(fitted, measured=res.measured, form="rectangular", fig=right)
-    f.suptitle(f"fit to {res.measured.name}: rms error of K* {in_unit(res.rms_relative_error, '%'):.2g} %", fontsize=11)
+    failed = getattr(res, "quality", None) is not None and not res.quality.passed
+    f.suptitle(f"fit to {res.measured.name}: rms error of K* {in_unit(res.rms_relative_error, '%'):.2g} %"
+               + (" - FIT FAILED its quality gate (see the summary)" if failed else ""), fontsize=11,
+               color="firebrick" if failed else "black")
     return f
 
 
