@@ -9,6 +9,7 @@ res = fit_mount(read_stiffness_csv("measured.csv"), "start.toml",
 print(res.summary())
 res.write("fit-out")           # fitted.toml, fit.csv, residuals.csv, fit_overlay.png, fit_residuals.png
 res.model                      # the fitted MountModel
+res.trusted, res.quality       # the quality gate: residual against the noise, parameters on a bound
 ```
 """
 
@@ -17,10 +18,11 @@ from .keys import FreeParameter, apply_values, free_parameters, parse_bounds
 from .measured import (
     MeasuredDataError, MeasuredStiffness, first_harmonics, read_rubber_table, read_stiffness_csv, read_time_histories,
 )
+from .quality import FitQuality
 from .solve import FitResult, fit_mount, read_start
 from .statistics import Combination, FitStatistics, fit_statistics
 
 __all__ = ["fit_mount", "FitResult", "read_start", "FitError", "MountEvaluator", "si_document", "FreeParameter",
            "free_parameters", "apply_values", "parse_bounds", "MeasuredStiffness", "MeasuredDataError",
            "read_stiffness_csv", "read_rubber_table", "read_time_histories", "first_harmonics", "Combination",
-           "FitStatistics", "fit_statistics"]
+           "FitStatistics", "fit_statistics", "FitQuality"]
