@@ -14,6 +14,31 @@ __all__ = ["register", "MAX_DURATION_S", "format_equilibrium"]
 MAX_DURATION_S = 3600.0  # one hour of simulated time per run
 
 
+_AXES = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0)}
+CRANK_AXIS_HELP = ("the crank axis (direction of the engine torque) in the mounted body's frame: x, y, z or three "
+                   "numbers X,Y,Z (default: the scene's <numeric name=\"hdm_mj.crank_axis\">, else x); the torque roll "
+                   "axis is taken about it")
+
+
+def crank_axis(text: str, option: str) -> tuple[float, float, float]:
+    """``x``, ``y``, ``z``, or three comma-separated finite numbers, not all zero."""
+    import math
+
+    from ..errors import ParameterError
+
+    t = text.strip().lower().lstrip("+")
+    if t in _AXES:
+        return _AXES[t]
+    parts = [p for p in text.replace(",", " ").split()]
+    try:
+        v = tuple(float(p) for p in parts)
+    except ValueError:
+        v = ()
+    if len(v) != 3 or not all(math.isfinite(c) for c in v) or not any(v):
+        raise ParameterError(f"{option} {text!r}: expected x, y, z or three numbers X,Y,Z, not all zero (e.g. 1,0,0)")
+    return v
+
+
 def register(sub) -> None:
     m = add_command(sub, "simulate", help="run a MuJoCo scene and write per-mount time histories")
     m.add_argument("scene", help="MJCF scene file (e.g. scenes/powertrain_idle.xml)")
@@ -32,6 +57,7 @@ def register(sub) -> None:
                         "DIR/compare_rubber.png (base forces in vehicle axes, time and spectrum, body motion)")
     m.add_argument("--max-output", type=typed(finite_float, "--max-output", minimum=0.0), default=20480.0,
                    metavar="MIB", help="refuse a run whose files would exceed this many MiB (default 20480)")
+    m.add_argument("--crank-axis", type=typed(crank_axis, "--crank-axis"), help=CRANK_AXIS_HELP + " drawn in run.rrd")
     add_report_option(m, "the HDM histories (mounts.png), the transmitted-force table, links to mounts.csv and run.rrd")
     m.set_defaults(func=run_simulate)
 
@@ -44,6 +70,7 @@ def register(sub) -> None:
                          "(default: the frequency of the scene's 'idle' excitation, none if it has none)")
     mo.add_argument("--road-band", type=typed(frequency_band, "--road-band"), default="10:15",
                     help="road-shake band A:B marked on modes.png, in Hz (default 10:15)")
+    mo.add_argument("--crank-axis", type=typed(crank_axis, "--crank-axis"), help=CRANK_AXIS_HELP)
     mo.add_argument("--out", help="folder for modes.csv and modes.png")
     add_report_option(mo, "the energy-distribution figure, the modal table and the HDM rates")
     mo.add_argument("--no-progress", action="store_true", help="no progress display")
@@ -72,6 +99,8 @@ def run_simulate(args) -> int:
     require_out(args, "--report", "the report is DIR/report.html")
     out = output_folder(args)
     scene = load_scene(args.scene, eval_path=args.path, excitation=args.excitation)
+    if args.crank_axis is not None:
+        scene.crank_axis = args.crank_axis
     run = run_scene(scene, args.duration, out=out, record=not args.no_rerun, record_every=args.record_every,
                     compare_rubber=args.compare_rubber, scene_name=args.scene,
                     max_output_bytes=int(args.max_output * 2**20))  # MiB to bytes
@@ -112,6 +141,8 @@ def run_modes(args) -> int:
     try:
         stage("scene and static equilibrium")
         scene = load_scene(args.scene)
+        if args.crank_axis is not None:
+            scene.crank_axis = args.crank_axis
         run = modes_job(scene, amplitude_m=from_unit(args.amp, "mm"), out=out, idle_hz=args.idle_freq,
                         road_band_hz=args.road_band, stage=stage)
     finally:
@@ -119,7 +150,7 @@ def run_modes(args) -> int:
     print(f"{args.scene}: modes about the static equilibrium")
     print(format_modes(run.result))
     if out is not None:
-        print("  modes.csv: method 0 is the dynamic-stiffness method (a), 1 the full linearisation (b)")
+        print("  modes.csv: method 0 is the dynamic-stiffness method (a), 1 the full linearisation (b), 2 its fluid modes")
         if args.report:
             from ..workflows.reports import modes_report
 

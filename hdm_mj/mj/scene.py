@@ -32,7 +32,8 @@ from .simulation import SimulationResult
 from .spec import SceneError, compile_spec, hdm_instances, scene_spec
 from ..units import accepts_quantities, to_si
 
-__all__ = ["Scene", "load_scene", "SimulationResult", "EQUILIBRIUM_KEY", "MAX_RESULT_BYTES"]
+__all__ = ["Scene", "load_scene", "SimulationResult", "EQUILIBRIUM_KEY", "MAX_RESULT_BYTES", "CRANK_AXIS_NUMERIC",
+           "scene_crank_axis"]
 
 log = logging.getLogger("hdm_mj.mj")
 EQUILIBRIUM_KEY = "equilibrium"
@@ -66,6 +67,7 @@ class Scene:
         self._check_stored(first)
         E.store_in_spec(self.spec, self.equilibrium)
         self.model = compile_spec(self.spec, self.path)
+        self.crank_axis = scene_crank_axis(self.model, self.path)  # modes, recordings and studies take it; settable
         self.data = make_data(self.model)
         self.bindings: Bindings = bind(self.model, self.data)
         self._sites = mount_sites(self.model, [i for i in range(self.model.nu) if self.actuator_role(i) in ("hdm", "rubber")])
@@ -372,6 +374,24 @@ def _check_duration(scene: Scene, duration: float, record_every: int) -> None:
         raise SceneError(f"{scene.path}: duration {duration!r}: expected a finite number of seconds >= 0")
     if not (isinstance(record_every, (int, np.integer)) and record_every >= 1):
         raise SceneError(f"{scene.path}: record_every {record_every!r}: expected an integer >= 1")
+
+
+#: the MJCF custom numeric that holds a scene's crank axis: ``<custom><numeric name="hdm_mj.crank_axis"
+#: data="1 0 0"/></custom>``, the direction of the engine torque in the mounted body's frame
+CRANK_AXIS_NUMERIC = "hdm_mj.crank_axis"
+
+
+def scene_crank_axis(model, path) -> np.ndarray:
+    """The crank axis a compiled scene declares (unit vector, mounted body's frame), x where none."""
+    k = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_NUMERIC, CRANK_AXIS_NUMERIC)
+    if k < 0:
+        return np.array([1.0, 0.0, 0.0])
+    adr, size = int(model.numeric_adr[k]), int(model.numeric_size[k])
+    v = np.array(model.numeric_data[adr:adr + size], float)
+    if size != 3 or not np.all(np.isfinite(v)) or np.linalg.norm(v) == 0:
+        raise SceneError(f"{path}: <numeric name=\"{CRANK_AXIS_NUMERIC}\" data=\"{' '.join(f'{c:g}' for c in v)}\">: "
+                         f"expected three numbers, not all zero (the crank axis in the mounted body's frame, e.g. \"1 0 0\")")
+    return v / np.linalg.norm(v)
 
 
 def load_scene(path, *, eval_path: str = "fast", excitation: str | None = None) -> Scene:

@@ -8,7 +8,9 @@ Two representations of the hydraulic mounts:
 (b) **full linearisation**: the scene's equations (MuJoCo dynamics with the HDM fluid states in
     act) linearised by central differences (:mod:`hdm_mj.mj.linearize`); complex modes of the
     first-order system, with their frequency |lambda| / 2 pi and damping ratio -Re(lambda) / |lambda|;
-    the fluid's own modes (track resonance) appear as extra, heavily fluid-dominated modes.
+    the fluid's own modes (track resonance) appear as extra modes, told apart from the body modes
+    by where their kinetic energy is (``body_share``: the body's share of the mode's kinetic energy,
+    body mass against the fluid inertances; a body mode has more than half of it in the body).
 
 They differ where the mounts' stiffness depends on frequency: (a) assigns each mode one rate and no
 damping; (b) carries the fluid dynamics, so it gives damping and the track mode, but linearised at
@@ -33,7 +35,7 @@ import numpy as np
 from ..frames import Table
 from ..mj.linearize import linearize_scene
 from ..rig.checks import positive_number
-from ..units import accepts_quantities, column_name, from_unit, in_unit
+from ..units import accepts_quantities, column_name, in_unit
 
 __all__ = ["Mode", "ModalResult", "modal_analysis", "energy_distribution", "torque_roll_axis", "inertia_tensor", "linearize_scene",
            "dof_labels", "mac", "DOF_LABELS"]
@@ -52,7 +54,8 @@ class Mode:
     energy: np.ndarray  # kinetic-energy share per free DOF, %
     dominant: str
     decoupling: float  # largest share, %
-    body_share: float = 100.0  # (b): share of the mode in the body coordinates (scaled states), %
+    body_share: float = 100.0  # (b): the body's share of the mode's kinetic energy (the rest in the fluid), %
+    kind: str = "body"  # (b): "body", or "fluid" for a mode whose kinetic energy is mostly the fluid's
 
 
 @dataclass
@@ -60,27 +63,33 @@ class ModalResult:
     scene: str
     dof_labels: list[str]
     dynamic_stiffness: list[Mode]  # method (a)
-    linearised: list[Mode]  # method (b): every oscillatory mode below 100 Hz, body and fluid mixed
+    linearised: list[Mode]  # method (b): the body modes below 100 Hz (body_share > 50 %)
     tra: np.ndarray | None = None
     tra_roll_angle_deg: float | None = None
     hdm_rates: dict = field(default_factory=dict)  # per mode (a): {actuator: N/m}
     amplitude_m: float = 0.0
+    linearised_fluid: list[Mode] = field(default_factory=list)  # method (b): the fluid modes below 100 Hz
+    crank_axis: np.ndarray = field(default_factory=lambda: np.array([1.0, 0.0, 0.0]))  # unit, mounted body's frame
 
-    #: codes of the two modal methods in the table (a CSV column holds numbers)
-    METHOD_CODES = {"dynamic_stiffness": 0, "linearised": 1}
+    #: codes of the modal methods in the table (a CSV column holds numbers)
+    METHOD_CODES = {"dynamic_stiffness": 0, "linearised": 1, "linearised_fluid": 2}
 
     def table(self) -> Table:
-        """Both methods' modes (``modes.csv``): method (0: (a), 1: (b)), mode, frequency, damping
-        ratio, decoupling and the kinetic-energy share of each DOF in %."""
+        """All modes (``modes.csv``): method (0: (a), 1: (b)'s body modes, 2: (b)'s fluid modes),
+        mode, frequency, damping ratio, decoupling, the body's share of the kinetic energy and the
+        kinetic-energy share of each DOF in %."""
         modes = [(self.METHOD_CODES[key], k, md) for key in self.METHOD_CODES
                  for k, md in enumerate(getattr(self, key), 1)]
         spec = [("method", "1", [c for c, _, _ in modes]), ("mode", "1", [k for _, k, _ in modes]),
                 ("freq", "Hz", [md.freq_hz for *_, md in modes]),
                 ("damping_ratio", "1", [md.damping_ratio for *_, md in modes]),
-                ("decoupling", "%", [md.decoupling for *_, md in modes])]
+                ("decoupling", "%", [md.decoupling for *_, md in modes]),
+                ("body_share", "%", [md.body_share for *_, md in modes])]
         spec += [(lab, "%", [md.energy[j] for *_, md in modes]) for j, lab in enumerate(self.dof_labels)]
         return Table.from_units(spec, attrs={"scene": self.scene, column_name("amplitude", "mm"): in_unit(self.amplitude_m, "mm"),
-                                             "methods": "0: dynamic stiffness at each mode's frequency, 1: full linearisation"})
+                                             "methods": "0: dynamic stiffness at each mode's frequency, 1: full linearisation "
+                                                        "(body modes), 2: full linearisation (fluid modes)",
+                                             "crank_axis": " ".join(f"{c:g}" for c in self.crank_axis)})
 
     def to_dataframe(self):
         """Both methods' modes as a ``pandas.DataFrame`` (the columns of modes.csv)."""
@@ -169,24 +178,47 @@ def _modes_from_shapes(freqs, zetas, shapes, M, labels) -> list[Mode]:
     return out
 
 
-def _linearised_modes(scene, lin, labels) -> list[Mode]:
-    """Method (b): complex modes of the full linearisation below 100 Hz."""
+def _linearised_modes(scene, lin, labels) -> tuple[list[Mode], list[Mode]]:
+    """Method (b): complex modes of the full linearisation below 100 Hz, (body modes, fluid modes).
+
+    A mode's body share is the body's part of its kinetic energy: v^H M v for the body against
+    sum |p_i|^2 / I_i over the fluid inertances (the track, the unsteady-friction branches), the
+    same measure for both, so no state is weighed by a guessed scale. A mode with at most half of
+    it in the body is the fluid's (the track resonance, an overdamped fluid pair).
+    """
     nf = len(lin.free)
+    inertance = _act_inertances(scene)
+    fluid = inertance > 0
     lam, vec = np.linalg.eig(lin.A)
     keep = lam.imag > 1e-6
     lam, vec = lam[keep], vec[:, keep]
     order = np.argsort(np.abs(lam))
-    # share of each mode in the body coordinates, states scaled by natural magnitudes (1 mm or
-    # 1 mrad, 10 mm/s, the fluid states' scales): the track mode couples with the bounce modes,
-    # so (b) can hold one more mode than there are DOFs
-    S = np.concatenate([np.full(nf, 1e-3), np.full(nf, 1e-2), _act_scales(scene)])
-    out = []
+    body, fluid_modes = [], []
     for l, v in zip(lam[order], vec[:, order].T):
         if abs(l) / (2 * math.pi) > 100.0:
             continue
         mode = _modes_from_shapes([abs(l) / (2 * math.pi)], [-l.real / abs(l)], [v[:nf]], lin.M, labels)[0]
-        mode.body_share = float(100 * np.linalg.norm(v[:2 * nf] / S[:2 * nf]) ** 2 / np.linalg.norm(v / S) ** 2)
-        out.append(mode)
+        vb = v[nf:2 * nf]
+        t_body = float(np.real(np.conj(vb) @ lin.M @ vb))
+        t_fluid = float(np.sum(np.abs(v[2 * nf:][fluid]) ** 2 / inertance[fluid]))
+        mode.body_share = 100.0 * t_body / (t_body + t_fluid)
+        if mode.body_share > 50.0:
+            body.append(mode)
+        else:
+            mode.kind = "fluid"
+            fluid_modes.append(mode)
+    return body, fluid_modes
+
+
+def _act_inertances(scene) -> np.ndarray:
+    """The inertance (kg/m^4) of each act state that is a fluid momentum p (flow p / I), else 0."""
+    out = np.zeros(scene.model.na)
+    for b in scene.mounts:
+        c = b.model.compiled
+        for k, name in enumerate(c.state_names):
+            element, _, state = name.rpartition(".")
+            if state == "p" and f"{element}.inertance" in c.parameter_names:
+                out[b.act_adr + k] = float(c.parameter(f"{element}.inertance"))
     return out
 
 
@@ -215,62 +247,109 @@ class _RateModel:
         w2, phi = eigh(K, self.M)
         return np.sqrt(np.maximum(w2, 0.0)) / (2 * math.pi), phi
 
-    def tracked(self, f: float, ref: np.ndarray, *, direct: bool = False):
-        """The mode most like ``ref`` (MAC) with the HDM rates at ``f``: its frequency, shape, rates."""
-        kh = self.rates(f, direct=direct)
-        fs, phi = self.modes(kh)
-        j = int(np.argmax(mac(ref, phi, self.M)))
-        return float(fs[j]), phi[:, j], kh
+    def branch(self, f: float, j: int, *, direct: bool = False) -> float:
+        """The j-th lowest natural frequency with the HDM rates at ``f`` (continuous in f: sorted
+        eigenvalues of a symmetric pencil are, through crossings too)."""
+        return float(self.modes(self.rates(f, direct=direct))[0][j])
 
 
-def _consistent_frequency(rm: _RateModel, ref, f_start: float) -> float:
-    """The frequency at which the mode followed by ``ref`` is consistent with the HDM rates there.
+def _consistent_modes(rm: _RateModel) -> list[tuple[float, np.ndarray, np.ndarray]]:
+    """Each mode of (a) at the frequency where it is consistent with the HDM rates there.
 
-    |K*| of an HDM dips and peaks around the track resonance, so plain fixed-point iteration can
-    jump between modes; a scan of g(f) = f_mode(K(f)) - f with a bracketing refinement does not.
-    The root is then polished with rates computed at the frequency itself (not interpolated).
+    Mode j is the j-th lowest natural frequency f_j(K(f)) of the system with the rates at f, and
+    its frequency the root of g_j(f) = f_j(K(f)) - f. Sorted eigenvalues are continuous in f, so
+    g_j has true roots (no jump between modes, as a mode followed by its shape from a start has),
+    and distinct j give distinct modes: at one frequency the j-th and k-th eigenvectors differ, so
+    no mode is found twice and none is lost. |K*| of an HDM dips and peaks around the track
+    resonance, so g_j may have several roots; the one nearest the mode's frequency with the rates
+    at the bottom of the grid (the quasi-static system) is taken. Each root is polished with rates
+    computed at the frequency itself (not interpolated) and checked: a mode whose frequency and
+    rates do not agree is a :class:`~hdm_mj.errors.ComputationError`, never a number.
     """
     from scipy.optimize import brentq
 
+    from ..errors import ComputationError
+
+    n = rm.M.shape[0]
     scan = np.geomspace(rm.grid[0], rm.grid[-1], 240)
-    g = np.array([rm.tracked(f, ref)[0] - f for f in scan])
-    roots = [brentq(lambda f: rm.tracked(f, ref)[0] - f, scan[k], scan[k + 1], xtol=1e-10)
-             for k in range(len(scan) - 1) if g[k] * g[k + 1] < 0 and abs(g[k] - g[k + 1]) < 0.5 * scan[k + 1]]
-    fi = min(roots, key=lambda r: abs(r - f_start)) if roots else float(scan[int(np.argmin(np.abs(g)))])
-    if rm.scene.mounts:
-        lo, hi = fi * 0.97, fi * 1.03
-        direct = lambda f: rm.tracked(f, ref, direct=True)[0] - f  # noqa: E731
-        if direct(lo) * direct(hi) < 0:
-            fi = brentq(direct, lo, hi, xtol=1e-9 * fi)
-    return fi
+    F = np.array([rm.modes(rm.rates(f))[0] for f in scan])  # (scan, mode)
+    out = []
+    for j in range(n):
+        g = F[:, j] - scan
+        roots = [brentq(lambda f: rm.branch(f, j) - f, scan[k], scan[k + 1], xtol=1e-10)
+                 for k in range(len(scan) - 1) if g[k] * g[k + 1] < 0]
+        if roots:
+            fi = min(roots, key=lambda r: abs(math.log(r / F[0, j])) if F[0, j] > 0 else r)
+        else:  # the mode lies outside the grid, where the interpolated rates hold their end values
+            fi = float(F[-1, j] if g[-1] > 0 else F[0, j])
+        if rm.scene.mounts:
+            fi = _polished(rm, j, fi)
+        kh = rm.rates(fi, direct=True) if rm.scene.mounts else np.zeros(0)
+        fs, phi = rm.modes(kh)
+        if not abs(fs[j] - fi) <= 1e-6 * fi + 1e-9:
+            raise ComputationError(f"modes (a): mode {j + 1} is not consistent with its HDM rates: {fs[j]:.6g} Hz with the "
+                                   f"rates at {fi:.6g} Hz (|K*| of the mounts too irregular between the sweep points)")
+        out.append((float(fi), phi[:, j], kh))
+    return out
+
+
+def _polished(rm: _RateModel, j: int, f0: float) -> float:
+    """The root of g_j near ``f0`` with the rates computed at the frequency itself."""
+    from scipy.optimize import brentq
+
+    direct = lambda f: rm.branch(f, j, direct=True) - f  # noqa: E731
+    g0 = direct(f0)
+    if g0 == 0.0:
+        return f0
+    for width in (0.01, 0.03, 0.1, 0.3):
+        lo, hi = f0 * (1 - width), f0 * (1 + width)
+        glo, ghi = direct(lo), direct(hi)
+        for a, ga, b, gb in ((lo, glo, f0, g0), (f0, g0, hi, ghi)):
+            if ga * gb < 0:
+                return brentq(direct, a, b, xtol=1e-12 * f0, rtol=1e-12)
+    return f0
 
 
 @accepts_quantities(amplitude_m="m")
-def modal_analysis(scene, *, amplitude_m: float = 1e-4, crank_axis=(1.0, 0.0, 0.0),
+def modal_analysis(scene, *, amplitude_m: float = 1e-4, crank_axis=None,
                    mounted_body: str | None = None) -> ModalResult:
-    """Both modal representations, energy distributions, decoupling, TRA and its angle to roll."""
+    """Both modal representations, energy distributions, decoupling, TRA and its angle to roll.
+
+    ``crank_axis``: the direction of the engine torque in the mounted body's frame (three numbers);
+    None takes the scene's own (``scene.crank_axis``: the MJCF custom numeric ``hdm_mj.crank_axis``,
+    x where the scene gives none).
+    """
     amplitude_m = positive_number("amplitude_m", amplitude_m, "mm")
+    crank_axis = _crank_axis(scene, crank_axis)
     lin = linearize_scene(scene)
     free, M = lin.free, lin.M
     labels = dof_labels(scene.model, free)
-    modes_b = _linearised_modes(scene, lin, labels)
+    modes_b, fluid_b = _linearised_modes(scene, lin, labels)
 
     d = scene.data_at_equilibrium()
     K0, J = _stiffness_parts(scene, free, d)
     rm = _RateModel(scene, K0, J, M, amplitude_m)
-    f_est, phi0 = rm.modes(rm.rates(rm.grid[0]))
-    modes_a, used = [], []
-    for i in range(len(free)):
-        fi = _consistent_frequency(rm, phi0[:, i], f_est[i])
-        kh = rm.rates(fi, direct=True) if scene.mounts else np.zeros(0)
-        _, shape, _ = rm.tracked(fi, phi0[:, i])
-        used.append({b.actuator: float(k) for b, k in zip(scene.mounts, kh)})
+    modes_a, rates = [], {}
+    for n, (fi, shape, kh) in enumerate(_consistent_modes(rm)):
+        rates[n] = {b.actuator: float(k) for b, k in zip(scene.mounts, kh)}
         modes_a += _modes_from_shapes([fi], [0.0], [shape], M, labels)
-    order = np.argsort([md.freq_hz for md in modes_a])
-    modes_a = [modes_a[k] for k in order]
-    rates = {n: used[int(k)] for n, k in enumerate(order)}
     tra, angle = _tra(scene, d, free, modes_a, crank_axis, mounted_body)
-    return ModalResult(scene.name, labels, modes_a, modes_b, tra, angle, rates, amplitude_m)
+    return ModalResult(scene.name, labels, modes_a, modes_b, tra, angle, rates, amplitude_m, fluid_b, crank_axis)
+
+
+def _crank_axis(scene, crank_axis) -> np.ndarray:
+    """The crank axis given, else the scene's, as a unit vector (three finite numbers, not all 0)."""
+    from ..errors import ParameterError
+
+    if crank_axis is None:
+        crank_axis = getattr(scene, "crank_axis", (1.0, 0.0, 0.0))
+    try:
+        e = np.asarray(crank_axis, dtype=float).reshape(-1)
+    except (TypeError, ValueError):
+        e = np.full(1, np.nan)
+    if e.shape != (3,) or not np.all(np.isfinite(e)) or np.linalg.norm(e) == 0:
+        raise ParameterError(f"crank_axis = {crank_axis!r}: expected three finite numbers, not all zero (e.g. 1,0,0)")
+    return e / np.linalg.norm(e)
 
 
 def _rotation_axes(model, d, body: int, free: list[int]) -> dict[int, np.ndarray]:
@@ -314,25 +393,6 @@ def _tra(scene, d, free, modes, crank_axis, mounted_body):
     w = sum(roll_mode.shape[n] * axes[n] for n in idx)
     angle = float(np.degrees(np.arccos(min(1.0, abs(w @ (R @ tra)) / np.linalg.norm(w)))))
     return tra, angle
-
-
-def _act_scales(scene) -> np.ndarray:
-    """Magnitude of each act state when its mount deflects 1 mm at 10 Hz (for mode shares; SI)."""
-    from ..mount.params import LumpedMount
-
-    S = np.ones(scene.model.na)
-    stroke, freq = from_unit(1.0, "mm"), 10.0
-    for b in scene.mounts:
-        p = b.model.params
-        if isinstance(p, LumpedMount):
-            ap, inert = p.piston_area, p.track_inertance
-        else:
-            ap = float(p.piston_curve(b.model.equilibrium(b.preload).deflection))
-            inert = p.track.inertance(p.fluid)
-        for k, name in enumerate(b.model.compiled.state_names):
-            S[b.act_adr + k] = {"K_up.q": ap * stroke, "K_low.q": ap * stroke,
-                                "I_f.p": inert * ap * stroke * 2 * math.pi * freq}.get(name, stroke)
-    return S
 
 
 def inertia_tensor(m, body: int) -> np.ndarray:

@@ -100,13 +100,20 @@ def format_modes(r) -> str:
         rates = ", ".join(f"{n} {in_unit(v, 'N/mm'):.0f} N/mm" for n, v in r.hdm_rates.get(k - 1, {}).items())
         lines.append(f"{k:>4} {md.freq_hz:8.2f} {'-':>6} " + " ".join(f"{e:6.1f}" for e in md.energy)
                      + f" {md.dominant:>9} {md.decoupling:7.1f}%   HDM {rates}")
-    lines += ["", "(b) full linearisation with the HDM fluid states (complex modes; body = share in the body "
-                  "coordinates, the rest is fluid)", head + f" {'body':>6}"]
+    lines += ["", "(b) full linearisation with the HDM fluid states (complex modes; body = the body's share of the "
+                  "mode's kinetic energy, the rest is the fluid's)", head + f" {'body':>6}"]
     for k, md in enumerate(r.linearised, 1):
         lines.append(f"{k:>4} {md.freq_hz:8.2f} {md.damping_ratio:6.3f} " + " ".join(f"{e:6.1f}" for e in md.energy)
                      + f" {md.dominant:>9} {md.decoupling:7.1f}% {md.body_share:5.1f}%")
+    fluid = getattr(r, "linearised_fluid", [])
+    if fluid:
+        lines.append("     fluid modes of (b) (most of their kinetic energy in the fluid; DOF shares of the body's part):")
+    for k, md in enumerate(fluid, 1):
+        lines.append(f"  F{k:<2} {md.freq_hz:8.2f} {md.damping_ratio:6.3f} " + " ".join(f"{e:6.1f}" for e in md.energy)
+                     + f" {md.dominant:>9} {md.decoupling:7.1f}% {md.body_share:5.1f}%")
     if r.tra is not None:
-        lines += ["", f"torque roll axis (crank axis x): {np.round(r.tra, 4).tolist()}, "
+        crank = ", ".join(f"{c:.4g}" for c in getattr(r, "crank_axis", (1.0, 0.0, 0.0)))
+        lines += ["", f"torque roll axis (crank axis [{crank}]): {np.round(r.tra, 4).tolist()}, "
                       f"{r.tra_roll_angle_deg:.1f} deg from the roll-dominated mode's axis"]
     lines.append("energy shares in % of the mode's kinetic energy (full mass matrix); inertia in tensor convention")
     return "\n".join(lines)

@@ -120,7 +120,7 @@ class Study:
     constraints: tuple[Goal, ...]
     excitations: dict[str, Excitation]
     body: str = "powertrain"
-    crank_axis: tuple[float, float, float] = (1.0, 0.0, 0.0)
+    crank_axis: tuple[float, float, float] | None = None  # None: the scene's crank axis
     hdm_rate: tuple[float, float] | None = None  # rigid: (frequency Hz, amplitude m) of |K*|; None: static rate
     force_duration: float = 1.0  # scene evaluator: seconds analysed after settling
     force_settle: float = 2.0
@@ -302,8 +302,8 @@ def _choice(path, key, options):
 
 def _layout_settings(data: dict, path: Path):
     """The crank axis, the HDM's rate (None: static), and the forced-response window of a study."""
-    crank = data.get("crank_axis", [1.0, 0.0, 0.0])
-    if not (isinstance(crank, list) and len(crank) == 3 and np.linalg.norm(np.asarray(crank, float)) > 0):
+    crank = data.get("crank_axis")  # none: the scene's (its hdm_mj.crank_axis numeric, else x)
+    if crank is not None and not (isinstance(crank, list) and len(crank) == 3 and np.linalg.norm(np.asarray(crank, float)) > 0):
         raise ParameterError(f"{_where(path, 'crank_axis')} = {crank!r}: expected three numbers, not all zero")
     hdm_rate = None
     if "hdm_rate" in data and data["hdm_rate"] != "static":
@@ -391,7 +391,7 @@ def parse_study(data: dict, *, path: Path, digest: str = "") -> Study:
     _check_phases(path, doe, opt, rob, objectives, variables)
     return Study(path=path, name=str(data.get("name", path.stem)), scene=scene, evaluator=evaluator,
                  variables=variables, objectives=objectives, constraints=constraints, excitations=excitations,
-                 body=str(data.get("body", "powertrain")), crank_axis=tuple(float(c) for c in crank),
+                 body=str(data.get("body", "powertrain")), crank_axis=tuple(float(c) for c in crank) if crank is not None else None,
                  hdm_rate=hdm_rate, force_duration=duration, force_settle=settle, doe=doe, optimize=opt,
                  robustness=rob, digest=digest, description=str(data.get("description", "")))
 

@@ -55,7 +55,7 @@ def _mat(m, quat_or_xmat) -> np.ndarray:
     return np.asarray(quat_or_xmat, float).reshape(3, 3)
 
 
-def read_layout(scene, *, body: str = "powertrain", crank_axis=(1.0, 0.0, 0.0),
+def read_layout(scene, *, body: str = "powertrain", crank_axis=None,
                 rate_at: tuple[float, float] | None = None,
                 names: dict[str, str] | None = None) -> tuple[RigidLayout, dict[str, SceneMount]]:
     """The rigid layout of a loaded :class:`hdm_mj.mj.Scene` and where each of its mounts lives;
@@ -119,6 +119,8 @@ def read_layout(scene, *, body: str = "powertrain", crank_axis=(1.0, 0.0, 0.0),
         places[name] = SceneMount(name, sname, mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_SITE, ref), axes, hdm_axes, loss)
     if not mounts:
         raise ParameterError(f"{where}: no mounts found (site + refsite actuators on body '{body}')")
+    if crank_axis is None:  # the scene's, in the body's frame: the layout's is in the reference frame
+        crank_axis = _mat(m, d.xmat[bid]) @ np.asarray(getattr(scene, "crank_axis", (1.0, 0.0, 0.0)), float)
     layout = RigidLayout(RigidBody(float(m.body_mass[bid]), inertia), tuple(mounts), np.asarray(crank_axis, float))
     return layout, places
 

@@ -89,7 +89,7 @@ def check_best_design(path, study) -> dict:
     from ..units import from_unit
 
     amp = study.hdm_rate[1] if study.hdm_rate is not None else from_unit(0.1, "mm")
-    r = modal_analysis(load_scene(path), amplitude_m=amp)
+    r = modal_analysis(load_scene(path), amplitude_m=amp, crank_axis=study.crank_axis)
     return {"amplitude_mm": in_unit(amp, "mm"), "tra_angle_deg": r.tra_roll_angle_deg,
             "modes": [{"freq_Hz": md.freq_hz, "dominant": md.dominant, "decoupling_pct": md.decoupling,
                        "hdm_rates_N_per_mm": {k: in_unit(v, "N/mm") for k, v in r.hdm_rates.get(i, {}).items()}}
