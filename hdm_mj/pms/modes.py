@@ -184,7 +184,9 @@ def _linearised_modes(scene, lin, labels) -> tuple[list[Mode], list[Mode]]:
     A mode's body share is the body's part of its kinetic energy: v^H M v for the body against
     sum |p_i|^2 / I_i over the fluid inertances (the track, the unsteady-friction branches), the
     same measure for both, so no state is weighed by a guessed scale. A mode with at most half of
-    it in the body is the fluid's (the track resonance, an overdamped fluid pair).
+    it in the body is the fluid's (the track resonance, an overdamped fluid pair), and so is any
+    beyond the body's own number of DOFs (those with the largest body shares are the body's): a
+    body mode near the track resonance shares its energy with the fluid, its share says how much.
     """
     nf = len(lin.free)
     inertance = _act_inertances(scene)
@@ -193,7 +195,7 @@ def _linearised_modes(scene, lin, labels) -> tuple[list[Mode], list[Mode]]:
     keep = lam.imag > 1e-6
     lam, vec = lam[keep], vec[:, keep]
     order = np.argsort(np.abs(lam))
-    body, fluid_modes = [], []
+    modes = []
     for l, v in zip(lam[order], vec[:, order].T):
         if abs(l) / (2 * math.pi) > 100.0:
             continue
@@ -202,12 +204,13 @@ def _linearised_modes(scene, lin, labels) -> tuple[list[Mode], list[Mode]]:
         t_body = float(np.real(np.conj(vb) @ lin.M @ vb))
         t_fluid = float(np.sum(np.abs(v[2 * nf:][fluid]) ** 2 / inertance[fluid]))
         mode.body_share = 100.0 * t_body / (t_body + t_fluid)
-        if mode.body_share > 50.0:
-            body.append(mode)
-        else:
+        modes.append(mode)
+    ranked = sorted(range(len(modes)), key=lambda k: -modes[k].body_share)
+    body_idx = {k for k in ranked[:nf] if modes[k].body_share > 50.0}
+    for k, mode in enumerate(modes):
+        if k not in body_idx:
             mode.kind = "fluid"
-            fluid_modes.append(mode)
-    return body, fluid_modes
+    return [m for k, m in enumerate(modes) if k in body_idx], [m for k, m in enumerate(modes) if k not in body_idx]
 
 
 def _act_inertances(scene) -> np.ndarray:

@@ -279,6 +279,13 @@ def test_crank_axis_from_the_scene_sets_the_torque_roll_axis(tmp_path):
     np.testing.assert_allclose(recording_layout(scene).tra, expected, atol=1e-9)
     lay, _ = read_layout(scene, body="engine")
     np.testing.assert_allclose(lay.crank_axis, [0.0, 1.0, 0.0], atol=1e-12)
+    # a study that names no crank axis leaves it to its scene (read_layout above takes the scene's)
+    from hdm_mj.study.description import load_study
+
+    toml = open(STUDY).read().replace("crank_axis = [1, 0, 0]\n", "").replace(
+        'scene = "../powertrain_idle.xml"', f'scene = "{os.path.join(SCENES, "powertrain_idle.xml")}"')
+    (tmp_path / "s.toml").write_text(toml)
+    assert load_study(tmp_path / "s.toml").crank_axis is None
     # given to the analysis, it wins over the scene's
     np.testing.assert_allclose(modal_analysis(scene, crank_axis=(1, 0, 0)).tra, torque_roll_axis(I), atol=1e-9)
 
