@@ -5,7 +5,7 @@ QUARTER_SCENE = "{root}/tests/data/quarter_lumped.xml"
 
 
 def register(probe):
-    add_cli, add_scene, edit = probe.add_cli, probe.add_scene, probe.edit
+    add_cli, add_scene, add_api, edit = probe.add_cli, probe.add_scene, probe.add_api, probe.edit
     accept = probe.ACCEPT
     for text, label in (("0,0,0", "all zero"), ("nan,0,1", "nan"), ("1,0", "two numbers"), ("roll", "a word"),
                         ("1;0;0", "semicolons"), ("1,0,0,0", "four numbers"), ("inf,0,0", "inf")):
@@ -23,3 +23,17 @@ def register(probe):
     add_scene("scene: crank axis numeric 0 1 0", edit(probe.QUARTER, "<worldbody>",
                                                       '<custom><numeric name="hdm_mj.crank_axis" data="0 1 0"/></custom>'
                                                       "\n  <worldbody>"), expect=accept, extra=("--excitation", "shake"))
+    for value, label in (((0, 0, 0), "all zero"), ("roll", "a word"), ((1.0, float("nan"), 0.0), "nan"), ((1, 0), "two")):
+        add_api(f"modal_analysis(crank_axis={label})", probe._scene(lambda s, v=value: _modes(s, crank_axis=v)),
+                "crank_axis", repr(value) if not isinstance(value, tuple) else str(value[0]))
+    add_api("modal_analysis(crank_axis='y')", probe._scene(lambda s: _modes(s, crank_axis="y")), expect=probe.ACCEPT)
+    add_api("modal_analysis with a scene's crank axis set to zero", probe._scene(lambda s: _modes(s, set_axis=(0, 0, 0))),
+            "crank_axis", "(0, 0, 0)")
+
+
+def _modes(scene, *, crank_axis=None, set_axis=None):
+    from hdm_mj.pms import modal_analysis
+
+    if set_axis is not None:
+        scene.crank_axis = set_axis
+    return modal_analysis(scene, crank_axis=crank_axis)

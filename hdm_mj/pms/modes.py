@@ -38,7 +38,7 @@ from ..rig.checks import positive_number
 from ..units import accepts_quantities, column_name, in_unit
 
 __all__ = ["Mode", "ModalResult", "modal_analysis", "energy_distribution", "torque_roll_axis", "inertia_tensor", "linearize_scene",
-           "dof_labels", "mac", "DOF_LABELS"]
+           "dof_labels", "mac", "DOF_LABELS", "crank_axis_of"]
 
 #: a rigid body's six DOFs as the layout models of hdm_mj.study name them (translations, then rotations)
 DOF_LABELS = ("x", "y", "z", "roll", "pitch", "yaw")
@@ -318,12 +318,13 @@ def modal_analysis(scene, *, amplitude_m: float = 1e-4, crank_axis=None,
                    mounted_body: str | None = None) -> ModalResult:
     """Both modal representations, energy distributions, decoupling, TRA and its angle to roll.
 
-    ``crank_axis``: the direction of the engine torque in the mounted body's frame (three numbers);
+    ``crank_axis``: the direction of the engine torque in the mounted body's frame (three numbers,
+    or ``"x"``, ``"y"``, ``"z"``);
     None takes the scene's own (``scene.crank_axis``: the MJCF custom numeric ``hdm_mj.crank_axis``,
     x where the scene gives none).
     """
     amplitude_m = positive_number("amplitude_m", amplitude_m, "mm")
-    crank_axis = _crank_axis(scene, crank_axis)
+    crank_axis = crank_axis_of(scene, crank_axis)
     lin = linearize_scene(scene)
     free, M = lin.free, lin.M
     labels = dof_labels(scene.model, free)
@@ -340,18 +341,21 @@ def modal_analysis(scene, *, amplitude_m: float = 1e-4, crank_axis=None,
     return ModalResult(scene.name, labels, modes_a, modes_b, tra, angle, rates, amplitude_m, fluid_b, crank_axis)
 
 
-def _crank_axis(scene, crank_axis) -> np.ndarray:
+def crank_axis_of(scene, crank_axis=None) -> np.ndarray:
     """The crank axis given, else the scene's, as a unit vector (three finite numbers, not all 0)."""
     from ..errors import ParameterError
 
     if crank_axis is None:
         crank_axis = getattr(scene, "crank_axis", (1.0, 0.0, 0.0))
+    if isinstance(crank_axis, str) and crank_axis.strip().lower() in ("x", "y", "z"):
+        return np.eye(3)["xyz".index(crank_axis.strip().lower())]
     try:
         e = np.asarray(crank_axis, dtype=float).reshape(-1)
     except (TypeError, ValueError):
         e = np.full(1, np.nan)
     if e.shape != (3,) or not np.all(np.isfinite(e)) or np.linalg.norm(e) == 0:
-        raise ParameterError(f"crank_axis = {crank_axis!r}: expected three finite numbers, not all zero (e.g. 1,0,0)")
+        raise ParameterError(f"crank_axis = {crank_axis!r}: expected x, y, z or three finite numbers, not all zero "
+                             f"(e.g. (1, 0, 0))")
     return e / np.linalg.norm(e)
 
 

@@ -213,7 +213,8 @@ def modes_report(run, out: OutputFolder, *, scene) -> Path:
     marks = {k: (f"{v[0]:g} to {v[1]:g} Hz" if np.ndim(v) else f"{v:.3g} Hz") for k, v in run.excitations.items()}
     rep.add_definitions({"scene": scene.path, "HDM amplitude in method (a)": f"{in_unit(r.amplitude_m, 'mm'):g} mm",
                          "computed in": f"{run.wall_s:.2f} s", **{f"marked: {k}": v for k, v in marks.items()},
-                         **({"torque roll axis": f"{np.round(r.tra, 4).tolist()}, {r.tra_roll_angle_deg:.1f} deg from "
+                         **({"torque roll axis": f"{np.round(r.tra, 4).tolist()} about the crank axis "
+                                                 f"{np.round(r.crank_axis, 4).tolist()}, {r.tra_roll_angle_deg:.1f} deg from "
                                                  f"the roll-dominated mode's axis"} if r.tra is not None else {})})
     rep.section("Figures")
     rep.add_figure(run.files["modes.png"], caption="Kinetic-energy share of each DOF per mode (full mass matrix), the "
@@ -221,9 +222,10 @@ def modes_report(run, out: OutputFolder, *, scene) -> Path:
                                                    "the excitations; (a) mounts as dynamic stiffness, (b) full "
                                                    "linearisation with the fluid states")
     rep.section("Tables")
-    rep.add_csv(run.files["modes.csv"], title="modes (method 0: dynamic stiffness (a), 1: full linearisation (b)); "
-                                              "shares in % of the mode's kinetic energy",
-                fmt={"freq_Hz": ".2f", "damping_ratio": ".3f", "decoupling_pct": ".1f",
+    rep.add_csv(run.files["modes.csv"], title="modes (method 0: dynamic stiffness (a), 1: full linearisation (b), 2: "
+                                              "its fluid modes); shares in % of the mode's kinetic energy, body_share "
+                                              "the body's part of it",
+                fmt={"freq_Hz": ".2f", "damping_ratio": ".3f", "decoupling_pct": ".1f", "body_share_pct": ".1f",
                      **{f"{lab}_pct": ".1f" for lab in r.dof_labels}})
     names = sorted({n for rates in r.hdm_rates.values() for n in rates})
     if names:

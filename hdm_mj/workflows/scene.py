@@ -204,7 +204,7 @@ def recording_layout(scene, *, compare_rubber: bool = False):
     """What the recording draws of ``scene``: a panel per mount site (or per mount actuator where
     mounts act on joints), each direction's local axis, the mounted body with its CG and torque roll
     axis (about the scene's crank axis, in the body's frame), and the runs."""
-    from ..pms.modes import inertia_tensor, torque_roll_axis
+    from ..pms.modes import crank_axis_of, inertia_tensor, torque_roll_axis
     from ..record.rerun import RecordingLayout
 
     m = scene.model
@@ -217,7 +217,7 @@ def recording_layout(scene, *, compare_rubber: bool = False):
     cg = tra = None
     if body >= 0:
         cg = np.array(m.body_ipos[body], float)
-        tra = torque_roll_axis(inertia_tensor(m, body), getattr(scene, "crank_axis", (1.0, 0.0, 0.0)))
+        tra = torque_roll_axis(inertia_tensor(m, body), crank_axis_of(scene))
     runs = {"": "HDM", RUBBER_PREFIX: "rubber"} if compare_rubber and scene.mounts else {"": "HDM" if scene.mounts else ""}
     return RecordingLayout(sites=sites, axis=axis, body=body_name, cg=cg, tra=tra, runs=runs)
 
