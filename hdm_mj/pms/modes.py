@@ -263,11 +263,17 @@ def _consistent_modes(rm: _RateModel) -> list[tuple[float, np.ndarray, np.ndarra
     its frequency the root of g_j(f) = f_j(K(f)) - f. Sorted eigenvalues are continuous in f, so
     g_j has true roots (no jump between modes, as a mode followed by its shape from a start has),
     and distinct j give distinct modes: at one frequency the j-th and k-th eigenvectors differ, so
-    no mode is found twice and none is lost. |K*| of an HDM dips and peaks around the track
-    resonance, so g_j may have several roots; the one nearest the mode's frequency with the rates
-    at the bottom of the grid (the quasi-static system) is taken. Each root is polished with rates
-    computed at the frequency itself (not interpolated) and checked: a mode whose frequency and
-    rates do not agree is a :class:`~hdm_mj.errors.ComputationError`, never a number.
+    no mode is found twice and none is lost.
+
+    |K*| of an HDM dips and peaks around the track resonance, so g_j may have several roots. The
+    dynamic stiffness of a lossless mount falls with frequency between its poles (d K / d w^2 =
+    -y^T M_int y <= 0, y the internal motion per unit deflection), so there g_j only falls through
+    zero; a root where g_j rises is the damped trace of a pole (the peak of |K*|), not a mode, and
+    is passed over. Each falling root is a mode: where a branch has two (one DOF on an HDM tuned
+    near its bounce: the bounce splits into a track-coupled pair, as (b) shows), both are listed.
+    Each root is polished with rates computed at the frequency itself (not interpolated) and
+    checked: a mode whose frequency and rates do not agree is a
+    :class:`~hdm_mj.errors.ComputationError`, never a number. The modes come sorted by frequency.
     """
     from scipy.optimize import brentq
 
@@ -279,20 +285,21 @@ def _consistent_modes(rm: _RateModel) -> list[tuple[float, np.ndarray, np.ndarra
     out = []
     for j in range(n):
         g = F[:, j] - scan
+        falling = [k for k in range(len(scan) - 1) if g[k] > 0 > g[k + 1]]
         roots = [brentq(lambda f: rm.branch(f, j) - f, scan[k], scan[k + 1], xtol=1e-10)
-                 for k in range(len(scan) - 1) if g[k] * g[k + 1] < 0]
-        if roots:
-            fi = min(roots, key=lambda r: abs(math.log(r / F[0, j])) if F[0, j] > 0 else r)
-        else:  # the mode lies outside the grid, where the interpolated rates hold their end values
-            fi = float(F[-1, j] if g[-1] > 0 else F[0, j])
-        if rm.scene.mounts:
-            fi = _polished(rm, j, fi)
-        kh = rm.rates(fi, direct=True) if rm.scene.mounts else np.zeros(0)
-        fs, phi = rm.modes(kh)
-        if not abs(fs[j] - fi) <= 1e-6 * fi + 1e-9:
-            raise ComputationError(f"modes (a): mode {j + 1} is not consistent with its HDM rates: {fs[j]:.6g} Hz with the "
-                                   f"rates at {fi:.6g} Hz (|K*| of the mounts too irregular between the sweep points)")
-        out.append((float(fi), phi[:, j], kh))
+                 for k in (falling or [k for k in range(len(scan) - 1) if g[k] * g[k + 1] < 0])]
+        if not roots:  # the mode lies outside the grid, where the interpolated rates hold their end values
+            roots = [float(F[-1, j] if g[-1] > 0 else F[0, j])]
+        for fi in roots:
+            if rm.scene.mounts:
+                fi = _polished(rm, j, fi)
+            kh = rm.rates(fi, direct=True) if rm.scene.mounts else np.zeros(0)
+            fs, phi = rm.modes(kh)
+            if not abs(fs[j] - fi) <= 1e-6 * fi + 1e-9:
+                raise ComputationError(f"modes (a): mode {j + 1} is not consistent with its HDM rates: {fs[j]:.6g} Hz with "
+                                       f"the rates at {fi:.6g} Hz (|K*| of the mounts too irregular between the sweep points)")
+            out.append((float(fi), phi[:, j], kh))
+    out.sort(key=lambda m: m[0])
     return out
 
 

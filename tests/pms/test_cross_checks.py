@@ -221,6 +221,27 @@ def test_dynamic_stiffness_modes_are_distinct_and_consistent(which, idle_scene, 
         assert f[j] == pytest.approx(md.freq_hz, rel=1e-5), j
 
 
+def test_dynamic_stiffness_lists_both_modes_of_a_bounce_split_by_the_track(quarter_scene):
+    """One DOF on the wang2005 HDM (the quarter powertrain): |K*| dips and peaks across the bounce,
+    so the bounce splits into two modes with the track, as the full linearisation (b) shows
+    (5.7 and 12.6 Hz). (a) lists both, each consistent with the rig's |K*| at its own frequency,
+    each within 12 % of its (b) counterpart ((a) at 0.1 mm with |K*|, (b) at zero amplitude with
+    the fluid's own dynamics). a59f36f gave one mode at 7.9 Hz: the rising crossing under the peak
+    of |K*|, where (b) has no mode."""
+    from hdm_mj.rig import sweep
+
+    r = modal_analysis(quarter_scene)
+    fb = sorted(md.freq_hz for md in r.linearised + r.linearised_fluid if md.damping_ratio < 0.5)
+    fa = [md.freq_hz for md in r.dynamic_stiffness]
+    assert len(fa) == 2 and len(fb) == 2
+    np.testing.assert_allclose(fa, fb, rtol=0.12)
+    b = quarter_scene.mounts[0]
+    m = float(linearize_scene(quarter_scene).M[0, 0])  # the free DOF's mass
+    for md in r.dynamic_stiffness:
+        k = abs(sweep(b.model, [md.freq_hz], [r.amplitude_m], [b.preload]).K[0])
+        assert math.sqrt(k / m) / (2 * math.pi) == pytest.approx(md.freq_hz, rel=1e-5)
+
+
 # -- the study's rigid model against the scene ----------------------------------------------------
 @pytest.mark.parametrize("gravity", [False, True])
 @pytest.mark.parametrize("which", ["best", "own"])
