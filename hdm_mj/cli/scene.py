@@ -57,7 +57,7 @@ def register(sub) -> None:
                         "DIR/compare_rubber.png (base forces in vehicle axes, time and spectrum, body motion)")
     m.add_argument("--max-output", type=typed(finite_float, "--max-output", minimum=0.0), default=20480.0,
                    metavar="MIB", help="refuse a run whose files would exceed this many MiB (default 20480)")
-    m.add_argument("--crank-axis", type=typed(crank_axis, "--crank-axis"), help=CRANK_AXIS_HELP + " drawn in run.rrd")
+    m.add_argument("--crank-axis", type=typed(crank_axis, "--crank-axis"), help=CRANK_AXIS_HELP.replace("axis is taken", "axis drawn in run.rrd is taken"))
     add_report_option(m, "the HDM histories (mounts.png), the transmitted-force table, links to mounts.csv and run.rrd")
     m.set_defaults(func=run_simulate)
 

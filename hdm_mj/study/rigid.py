@@ -201,11 +201,11 @@ def analyse(layout: RigidLayout) -> RigidModes:
     energy = energy_shares(phi, M)
     dom = energy.argmax(axis=1)
     tra = torque_roll_axis(layout.body.inertia, layout.crank_axis)
-    roll_mode = int(np.argmax(energy[:, 3]))
-    axis = phi[3:, roll_mode] / np.linalg.norm(phi[3:, roll_mode])
-    angle = math.degrees(math.acos(min(1.0, abs(float(axis @ tra)))))
     e = np.asarray(layout.crank_axis, float)
     e = e / np.linalg.norm(e)
+    roll_mode = int(np.argmax(energy[:, 3 + int(np.argmax(np.abs(e)))]))  # the rotation closest to the crank axis, as pms
+    axis = phi[3:, roll_mode] / np.linalg.norm(phi[3:, roll_mode])
+    angle = math.degrees(math.acos(min(1.0, abs(float(axis @ tra)))))
     loads = np.zeros((6, 2))
     loads[2, 0] = -layout.body.mass * GRAVITY
     loads[3:, 1] = e

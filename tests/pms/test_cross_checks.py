@@ -300,6 +300,11 @@ def test_crank_axis_from_the_scene_sets_the_torque_roll_axis(tmp_path):
     np.testing.assert_allclose(recording_layout(scene).tra, expected, atol=1e-9)
     lay, _ = read_layout(scene, body="engine")
     np.testing.assert_allclose(lay.crank_axis, [0.0, 1.0, 0.0], atol=1e-12)
+    # the rigid model and the scene measure the TRA against the same mode (the rotation about y)
+    rubber = rubber_equivalent(scene)
+    ref, rigid = modal_analysis(rubber), analyse(read_layout(rubber, body="engine")[0])
+    np.testing.assert_allclose(rigid.tra, ref.tra, atol=1e-9)
+    assert rigid.tra_angle_deg == pytest.approx(ref.tra_roll_angle_deg, abs=0.5)
     # a study that names no crank axis leaves it to its scene (read_layout above takes the scene's)
     from hdm_mj.study.description import load_study
 
