@@ -222,6 +222,11 @@ def _act_inertances(scene) -> np.ndarray:
             element, _, state = name.rpartition(".")
             if state == "p" and f"{element}.inertance" in c.parameter_names:
                 out[b.act_adr + k] = float(c.parameter(f"{element}.inertance"))
+            elif state == "p":
+                import warnings
+
+                warnings.warn(f"modes (b): HDM {b.actuator}: state {name} is a momentum without an inertance parameter "
+                              f"(a law): its kinetic energy is left out of the body shares", stacklevel=3)
     return out
 
 
