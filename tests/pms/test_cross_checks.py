@@ -339,3 +339,22 @@ def test_a_bad_crank_axis_in_the_scene_is_refused(tmp_path):
     path.write_text(own_powertrain_xml(crank="0 0"))
     with pytest.raises(ParameterError, match=r"own_bad.xml.*hdm_mj.crank_axis.*three numbers"):
         load_scene(path)
+
+
+def test_modes_command_prints_six_body_modes_and_the_fluid_modes_apart(capsys):
+    """Issue 24's acceptance, as the user sees it: ``hdm-mj modes scenes/powertrain_idle.xml``
+    prints six rows in table (b), each with a body share of at least 80 %, and the fluid modes
+    under their own heading; table (a) holds six distinct modes (no frequency twice)."""
+    from hdm_mj.cli import main
+
+    assert main(["modes", os.path.join(SCENES, "powertrain_idle.xml"), "--no-progress"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    a0 = next(i for i, ln in enumerate(lines) if ln.startswith("(a)")) + 2
+    b0 = next(i for i, ln in enumerate(lines) if ln.startswith("(b)")) + 2
+    rows_a = [ln for ln in lines[a0:b0] if ln[:4].strip().isdigit()]
+    assert len(rows_a) == 6 and len({ln.split()[1] for ln in rows_a}) == 6
+    fluid = next(i for i, ln in enumerate(lines) if "fluid modes of (b)" in ln)
+    rows_b = [ln for ln in lines[b0:fluid] if ln[:4].strip().isdigit()]
+    assert len(rows_b) == 6
+    assert all(float(ln.split()[-1].rstrip("%")) >= 80.0 for ln in rows_b), rows_b
+    assert lines[fluid + 1].lstrip().startswith("F1")
