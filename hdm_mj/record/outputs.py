@@ -25,6 +25,7 @@ first written under a longer temporary name, which would otherwise be what fails
 
 from __future__ import annotations
 
+import atexit
 import datetime as _dt
 import errno
 import gc
@@ -264,9 +265,9 @@ class OutputFolder:
         fh.close()
 
     def __del__(self):
-        fh = getattr(self, "_lock", None)
-        if fh is not None:
-            fh.close()
+        # a run that failed leaves no lock file behind (a killed one leaves an unheld one, ignored)
+        if getattr(self, "_lock", None) is not None:
+            self.release()
 
     # -- the files of the run ---------------------------------------------------------------------
     def file(self, name: str) -> Path:
@@ -333,3 +334,9 @@ def check_folder(folder) -> dict[str, list[str]]:
     foreign = sorted(p.name for p in folder.iterdir()
                      if p.is_file() and p.name not in (MANIFEST, LOCK) and p.name not in files and not _TEMP.match(p.name))
     return {"changed": changed, "missing": missing, "foreign": foreign}
+
+
+@atexit.register
+def _release_all() -> None:
+    for folder in list(_HELD.values()):
+        folder.release()
