@@ -1,0 +1,131 @@
+"""Every output README.md and docs/*.md print is what the code prints now (tools/doc_outputs.py).
+
+The reference of each printed block is independent of the doc: the block's own command (or Python
+block) is run as a user would, in a separate process in a new folder, on this checkout, and its
+output is compared line by line with the doc, numbers within ``doc_outputs.RTOL`` plus one unit of
+their last printed digit, timings (the markers' ``mask``) left out. On a59f36f the README's
+``modes`` table was stale (8.67 Hz, 81.9 %, 199 N/mm, TRA 28.4 deg against 9.84 Hz, 48.9 %,
+445 N/mm, 31.3 deg printed then) and nothing marked it: these tests fail there. A failure is
+fixed by ``python tools/doc_outputs.py --update`` (after checking that the new output is right).
+
+The check reruns each marked command once, for all blocks (a module fixture): about 30-60 s on the
+shared 2-core machine, see the tool's docstring for what is run and why no expensive job is.
+"""
+
+import importlib.util
+import sys
+import textwrap
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _tool():
+    spec = importlib.util.spec_from_file_location("doc_outputs", ROOT / "tools" / "doc_outputs.py")
+    tool = importlib.util.module_from_spec(spec)
+    sys.modules["doc_outputs"] = tool
+    spec.loader.exec_module(tool)
+    return tool
+
+
+doc_outputs = _tool()
+BLOCKS = doc_outputs.all_blocks()
+CHECKED = [b for b in BLOCKS if b.kind == "output" or (b.kind == "python" and b.command.startswith("run"))]
+
+
+def test_every_printed_block_and_python_example_is_marked():
+    """Every fenced block without a language and every ``python`` block carries a marker, so a new
+    printed example cannot escape the check; and the docs do mark outputs (not a vacuous pass)."""
+    assert doc_outputs.unmarked(BLOCKS) == []
+    commands = {b.command for b in BLOCKS if b.kind == "output"}
+    assert "hdm-mj modes scenes/powertrain_idle.xml" in commands
+    assert any(c.startswith("hdm-mj fit ") for c in commands)
+
+
+@pytest.fixture(scope="module")
+def results():
+    return {(r.block.doc, r.block.line): r for r in doc_outputs.check_blocks(CHECKED)}
+
+
+@pytest.mark.parametrize("block", CHECKED, ids=[f"{b.where}" for b in CHECKED])
+def test_printed_output_is_what_the_code_prints_now(block, results):
+    """The block's command runs with the exit status shown and prints what the doc shows (a
+    python block: it runs without raising)."""
+    r = results[(block.doc, block.line)]
+    assert not r.diffs, (f"{block.where} ({block.command}) is stale: run tools/doc_outputs.py --update\n  "
+                         + "\n  ".join(r.diffs))
+
+
+# ---- the comparison itself, on made-up lines (its reference: the stated tolerance rule, by hand)
+
+
+def _block(**options):
+    return doc_outputs.Block(Path("x.md"), 1, "", "output", "cmd", {k: [v] for k, v in options.items()})
+
+
+def test_a_changed_number_is_a_difference_and_a_rounding_flip_is_not():
+    b = _block()
+    doc = ["   3     8.67      -   81.9%   HDM m1_hdm 199 N/mm"]
+    assert doc_outputs.compare(b, doc, ["   3     9.84      -   48.9%   HDM m1_hdm 445 N/mm"])
+    # one unit of the last printed digit either way, column widths free, 0.0 against -0.0
+    assert not doc_outputs.compare(b, doc, ["   3      8.68   -  81.8%   HDM m1_hdm 199 N/mm"])
+    assert not doc_outputs.compare(b, ["x -0.0 y"], ["x 0.0 y"])
+    assert not doc_outputs.compare(b, ["k 1.01634e+08"], ["k 1.01635e+08"])
+    assert doc_outputs.compare(b, ["k 1.01634e+08"], ["k 1.01834e+08"])      # 0.2 % > RTOL
+    # identifiers with digits are text, not numbers
+    assert doc_outputs.compare(b, ["HDM m1_hdm"], ["HDM m2_hdm"])
+
+
+def test_text_and_line_count_are_compared_exactly():
+    b = _block()
+    assert doc_outputs.compare(b, ["  4  z  45.7%"], ["  4  yaw  45.7%"])
+    assert doc_outputs.compare(b, ["a 1", "b 2"], ["a 1", "b 2", "c 3"])
+
+
+def test_a_masked_timing_is_not_compared_and_update_keeps_the_docs_value():
+    b = _block(mask=r"([0-9.]+) s$")
+    doc = ["  70 model evaluations, 8.0 s"]
+    now = ["  70 model evaluations, 5.4 s"]
+    assert not doc_outputs.compare(b, doc, now)
+    assert doc_outputs.updated_lines(b, doc, ["  71 model evaluations, 5.4 s"]) == ["  71 model evaluations, 8.0 s"]
+
+
+def test_update_rewrites_only_the_stale_block_and_check_then_passes(tmp_path):
+    """End to end on a small document: a marked block of a real command (``python -c``) is found
+    stale, ``update`` rewrites its lines only (the prose, the other markers and a fresh block stay
+    byte for byte), and a second check finds nothing; ``drop`` and ``lines`` select lines."""
+    doc = tmp_path / "doc.md"
+    text = textwrap.dedent("""\
+        Some prose that must not move.
+
+        <!-- output: python -c "print('header'); print('wrote x'); print('value', 2.50); print('tail')"
+             drop: ^wrote
+             lines: 1-2
+        -->
+        ```
+        header
+        value 1.25
+        ```
+
+        <!-- output: python -c "print(3.0)" -->
+        ```
+        3.0
+        ```
+        Closing prose.""")
+    doc.write_text(text)
+    blocks = doc_outputs.parse_document(doc)
+    assert doc_outputs.unmarked(blocks) == []
+    first = doc_outputs.check_blocks(blocks, jobs=1)
+    assert [bool(r.diffs) for r in first] == [True, False]
+    doc_outputs.update_documents(first)
+    assert doc.read_text() == text.replace("value 1.25", "value 2.5")
+    assert not any(r.diffs for r in doc_outputs.check_blocks(doc_outputs.parse_document(doc), jobs=1))
+
+
+def test_an_unmarked_output_or_python_block_is_reported(tmp_path):
+    doc = tmp_path / "doc.md"
+    doc.write_text("```\nsome output\n```\n\n```python\nprint(1)\n```\n\n```bash\nls\n```\n")
+    problems = doc_outputs.unmarked(doc_outputs.parse_document(doc))
+    assert len(problems) == 2 and "doc.md:1" in problems[0] and "doc.md:5" in problems[1]
