@@ -129,3 +129,45 @@ def test_an_unmarked_output_or_python_block_is_reported(tmp_path):
     doc.write_text("```\nsome output\n```\n\n```python\nprint(1)\n```\n\n```bash\nls\n```\n")
     problems = doc_outputs.unmarked(doc_outputs.parse_document(doc))
     assert len(problems) == 2 and "doc.md:1" in problems[0] and "doc.md:5" in problems[1]
+
+
+def test_python_blocks_share_a_session_and_what_they_print_is_checked(tmp_path):
+    """Two run blocks share names in order; an ``output: python`` block is the stdout of the block
+    before it; a block that raises is a difference naming the error; a skipped block is not run."""
+    doc = tmp_path / "doc.md"
+    doc.write_text(textwrap.dedent("""\
+        <!-- python: run -->
+        ```python
+        x = 21
+        ```
+        <!-- python: run -->
+        ```python
+        print("x", 2 * x)
+        ```
+        <!-- output: python -->
+        ```
+        x 40
+        ```
+        <!-- python: skip needs a file the reader has -->
+        ```python
+        open("absent.csv")
+        ```
+        <!-- python: run
+             session: other
+        -->
+        ```python
+        x
+        ```
+        """))
+    results = doc_outputs.check_blocks(doc_outputs.parse_document(doc), jobs=1)
+    assert [r.block.line for r in results if r.diffs] == [10, 20]
+    assert "NameError" in results[-1].diffs[0]
+    doc_outputs.update_documents(results)
+    assert "x 42" in doc.read_text()
+
+
+def test_measured_and_not_output_markers_need_their_label(tmp_path):
+    doc = tmp_path / "doc.md"
+    doc.write_text("<!-- measured: -->\n```\n1.2 s\n```\n\n<!-- measured: bench/x.py, 1 Jan, EPYC -->\n```\n1.2 s\n```\n")
+    problems = doc_outputs.unmarked(doc_outputs.parse_document(doc))
+    assert len(problems) == 1 and "doc.md:2" in problems[0]

@@ -40,7 +40,8 @@ Options:
 Python blocks are marked ``<!-- python: run -->`` (executed; the run blocks of one file share one
 interpreter and namespace, in order, unless ``session: NAME`` gives them their own; ``setup:`` as
 above) or ``<!-- python: skip REASON -->``. A fenced block with no language (or ``text``) that is
-not an output is marked ``<!-- not-output: REASON -->`` (a diagram). ``--check`` lists every such
+not an output is marked ``<!-- not-output: REASON -->`` (a diagram), one that is a measurement of a
+machine ``<!-- measured: COMMAND, DATE, MACHINE, LOAD -->`` (shown, never rerun). ``--check`` lists every such
 block and every python block without a marker, so an example cannot be added unchecked; blocks
 in other languages (bash, toml, xml) are inputs and are not marked.
 
@@ -55,8 +56,9 @@ What is not checked
 -------------------
 Timings and every benchmark figure (the ``bench/`` scripts' results in README.md's "Benchmarks"
 and in docs/performance.md) are measurements of one machine on one day: they are labelled with
-the machine, date and load where they are printed, and this tool never reruns or compares them
-(a timing inside a checked output is a ``mask``). Numbers quoted in running prose are not
+the machine, date and load where they are printed (a ``measured:`` marker on a block of them, a
+``<!-- measured: ... -->`` comment over a section of them), and this tool never reruns or compares
+them (a timing inside a checked output is a ``mask``). Numbers quoted in running prose are not
 outputs either; they are the author's reading of an output and are not checked.
 
 Cost
@@ -98,7 +100,7 @@ DOC_GLOBS = ("README.md", "docs/*.md")
 COMMAND_TIMEOUT = 600
 
 _FENCE = re.compile(r"^(`{3,})\s*([\w+-]*)\s*$")
-_MARKER_START = re.compile(r"^<!--\s*(output|python|not-output)\s*:\s*(.*)$")
+_MARKER_START = re.compile(r"^<!--\s*(output|python|not-output|measured)\s*:\s*(.*)$")
 _NUMBER = re.compile(r"(?<![\w.])[-+]?(?:\d+(?:,\d{3})*(?:\.\d*)?|\.\d+)(?:[eE][-+]?\d+)?(?![\w])")
 _MASKED = "\x00masked\x00"
 #: info strings of fences whose content is printed text rather than an input file
@@ -112,7 +114,7 @@ class Block:
     doc: Path
     line: int                      # 1-based line of the opening fence
     lang: str
-    kind: str | None               # "output", "python", "not-output" or None (no marker)
+    kind: str | None               # "output", "python", "not-output", "measured" or None (no marker)
     command: str = ""              # the output's command, "python", or the python marker's run/skip
     options: dict[str, list[str]] = field(default_factory=dict)
     body_start: int = 0            # 0-based index of the first content line
@@ -150,6 +152,8 @@ def parse_document(path: Path) -> list[Block]:
             comment[-1] = comment[-1].split("-->")[0]
             command = comment[0].strip()
             options: dict[str, list[str]] = {}
+            if kind in ("not-output", "measured"):      # a label, in as many lines as it takes
+                command, comment = " ".join(c.strip() for c in comment).strip(), []
             for extra in comment[1:]:
                 if not extra.strip():
                     continue
@@ -193,13 +197,15 @@ def unmarked(blocks: list[Block]) -> list[str]:
     for b in blocks:
         if b.kind is None and (b.lang in _PLAIN or b.lang == "python"):
             what = "python block" if b.lang == "python" else "fenced block without a language"
-            problems.append(f"{b.where}: {what} has no marker (output:, python: run|skip, or not-output:)")
+            problems.append(f"{b.where}: {what} has no marker (output:, python: run|skip, not-output: or measured:)")
         elif b.kind == "python" and b.lang != "python":
             problems.append(f"{b.where}: 'python:' marker on a {b.lang or 'plain'} block")
         elif b.kind == "python" and b.command.split()[:1] not in (["run"], ["skip"]):
             problems.append(f"{b.where}: python marker must say 'run' or 'skip REASON', not {b.command!r}")
-        elif b.kind == "output" and b.lang not in _PLAIN:
-            problems.append(f"{b.where}: 'output:' marker on a {b.lang} block")
+        elif b.kind in ("output", "measured") and b.lang not in _PLAIN:
+            problems.append(f"{b.where}: '{b.kind}:' marker on a {b.lang} block")
+        elif b.kind in ("not-output", "measured") and not b.command:
+            problems.append(f"{b.where}: '{b.kind}:' marker without its reason or machine")
     return problems
 
 
