@@ -8,8 +8,9 @@ their last printed digit, timings (the markers' ``mask``) left out. On a59f36f t
 445 N/mm, 31.3 deg printed then) and nothing marked it: these tests fail there. A failure is
 fixed by ``python tools/doc_outputs.py --update`` (after checking that the new output is right).
 
-The check reruns each marked command once, for all blocks (a module fixture): about 30-60 s on the
-shared 2-core machine, see the tool's docstring for what is run and why no expensive job is.
+The check reruns each marked command once, for all blocks (a module fixture): 32 s of CPU, 64-83 s
+wall on the loaded shared 2-core machine; the tool's docstring says what runs and why no expensive
+job (a study, an FE identification) does.
 """
 
 import importlib.util
@@ -171,3 +172,12 @@ def test_measured_and_not_output_markers_need_their_label(tmp_path):
     doc.write_text("<!-- measured: -->\n```\n1.2 s\n```\n\n<!-- measured: bench/x.py, 1 Jan, EPYC -->\n```\n1.2 s\n```\n")
     problems = doc_outputs.unmarked(doc_outputs.parse_document(doc))
     assert len(problems) == 1 and "doc.md:2" in problems[0]
+
+
+def test_the_runs_folder_and_the_repository_print_as_relative_paths(tmp_path):
+    """A command that prints absolute paths (its --out folder, a bundled file) gives the same block on
+    every machine: the paths as from the repository's root."""
+    doc = tmp_path / "doc.md"
+    doc.write_text('<!-- output: python -c "import os; print(os.path.join(os.getcwd(), \'out\', \'x.csv\'));'
+                   ' print(os.path.realpath(\'scenes\'))" -->\n```\nout/x.csv\nscenes\n```\n')
+    assert not doc_outputs.check_blocks(doc_outputs.parse_document(doc), jobs=1)[0].diffs

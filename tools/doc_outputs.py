@@ -26,8 +26,9 @@ line(s) just before it. The first line names the command, further ``key: value``
 repository first on ``PYTHONPATH``), ``python ...`` this interpreter; arguments are split as a shell
 would (``shlex``) but no shell runs. Every command runs in its own new temporary folder that holds
 a symbolic link to each top-level entry of the repository (``scenes``, ``examples``, ...), so its
-relative paths read the repository's files and its ``--out`` folders are written outside it.
-Options:
+relative paths read the repository's files and its ``--out`` folders are written outside it (so an
+example must not write into the repository's own folders); the folder's and the repository's
+absolute paths in its output are written relative, as from the repository's root. Options:
 
 ``drop: REGEX``     lines of the output matching it are left out (repeatable; e.g. the ``wrote`` lines)
 ``lines: A-B``      only these lines (1-based, inclusive) of what is left
@@ -63,9 +64,11 @@ outputs either; they are the author's reading of an output and are not checked.
 
 Cost
 ----
-The check reruns every marked command once per run (a command marked twice runs once); measured
-on the shared 2-core development machine with a warm kernel cache: about 20 s for README.md's
-blocks (``modes`` 5 s, the example ``fit`` 7 s, the Python blocks' sweeps and fit the rest).
+The check reruns every marked command once per run (a command marked twice runs once), up to four
+at a time. Measured on 24 Dec 2026 on the shared 2-core development machine, warm kernel cache:
+README.md's six examples take 32 s of CPU in all, 64-83 s wall with other work running (load
+4-5.5); alone at load 1.3, ``modes`` took 4.7 s and the example ``fit`` 7.4 s wall, and the
+Python blocks are the rest (two sweeps of the rig's example, two fits of the fit example).
 Expensive jobs (a study, an FE identification) get no printed block of their full run: where one
 is to be shown, the doc prints a reduced example (a small study file, a coarse mesh) whose output
 is exactly what the doc shows, so the check stays cheap and self-contained, rather than sharing
@@ -217,6 +220,7 @@ def _environment() -> dict[str, str]:
     env["PYTHONPATH"] = os.pathsep.join([str(ROOT)] + [p for p in env.get("PYTHONPATH", "").split(os.pathsep) if p])
     env.setdefault("MPLBACKEND", "Agg")
     env["PYTHONHASHSEED"] = "0"
+    env["PYTHONIOENCODING"] = "utf-8"
     env.pop("COLUMNS", None)
     return env
 
@@ -263,19 +267,27 @@ def run_command(block: Block) -> Run:
         _run_setup(block, cwd, env)
         t0 = time.perf_counter()
         r = subprocess.run(_argv(block.command), cwd=cwd, env=env, capture_output=True, text=True,
-                           timeout=COMMAND_TIMEOUT)
+                           encoding="utf-8", errors="replace", timeout=COMMAND_TIMEOUT)
     except subprocess.TimeoutExpired:
         return Run("", -1, time.perf_counter() - t0, f"timed out after {COMMAND_TIMEOUT} s")
     except (subprocess.CalledProcessError, ValueError, OSError) as e:
         return Run("", -1, time.perf_counter() - t0, f"could not run: {e}")
     finally:
         shutil.rmtree(cwd, ignore_errors=True)
-    return Run(r.stdout, r.returncode, time.perf_counter() - t0, r.stderr)
+    return Run(_relative_paths(r.stdout, cwd), r.returncode, time.perf_counter() - t0, r.stderr)
+
+
+def _relative_paths(text: str, cwd: str) -> str:
+    """The output with the run's folder and the repository written as relative paths, as a user
+    running the command from the repository's root would read them (the same on every machine)."""
+    for folder in sorted({cwd, os.path.realpath(cwd), str(ROOT), os.path.realpath(ROOT)}, key=len, reverse=True):
+        text = text.replace(folder.rstrip(os.sep) + os.sep, "")
+    return text
 
 
 _DRIVER = r"""
 import contextlib, io, json, sys, traceback
-blocks = json.load(open(sys.argv[1]))
+blocks = json.load(open(sys.argv[1], encoding="utf-8"))
 ns = {"__name__": "__main__"}
 out = []
 for where, code in blocks:
@@ -287,7 +299,7 @@ for where, code in blocks:
         out.append({"stdout": buf.getvalue(), "error": traceback.format_exc()})
         break
     out.append({"stdout": buf.getvalue(), "error": None})
-json.dump(out, open(sys.argv[2], "w"))
+json.dump(out, open(sys.argv[2], "w", encoding="utf-8"))
 """
 
 
@@ -301,12 +313,14 @@ def run_python_session(blocks: list[Block]) -> list[Run]:
             _run_setup(b, cwd, env)
         src = os.path.join(cwd, ".doc_blocks.json")
         res = os.path.join(cwd, ".doc_results.json")
-        with open(src, "w") as f:
+        with open(src, "w", encoding="utf-8") as f:
             json.dump([[b.where, b.text] for b in blocks], f)
         t0 = time.perf_counter()
         r = subprocess.run([sys.executable, "-c", _DRIVER, src, res], cwd=cwd, env=env, capture_output=True,
-                           text=True, timeout=COMMAND_TIMEOUT)
-        results = json.load(open(res)) if os.path.exists(res) else []
+                           text=True, encoding="utf-8", errors="replace", timeout=COMMAND_TIMEOUT)
+        results = json.load(open(res, encoding="utf-8")) if os.path.exists(res) else []
+        for got in results:
+            got["stdout"] = _relative_paths(got["stdout"], cwd)
         stderr = r.stderr
     except (subprocess.SubprocessError, OSError) as e:
         results, stderr = [], f"could not run: {e}"
