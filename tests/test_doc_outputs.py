@@ -181,3 +181,12 @@ def test_the_runs_folder_and_the_repository_print_as_relative_paths(tmp_path):
     doc.write_text('<!-- output: python -c "import os; print(os.path.join(os.getcwd(), \'out\', \'x.csv\'));'
                    ' print(os.path.realpath(\'scenes\'))" -->\n```\nout/x.csv\nscenes\n```\n')
     assert not doc_outputs.check_blocks(doc_outputs.parse_document(doc), jobs=1)[0].diffs
+
+
+def test_a_block_inside_a_list_item_keeps_its_indentation(tmp_path):
+    doc = tmp_path / "doc.md"
+    doc.write_text('- an item:\n\n  <!-- output: python -c "print(2.0)" -->\n  ```\n  1.0\n  ```\n')
+    results = doc_outputs.check_blocks(doc_outputs.parse_document(doc), jobs=1)
+    assert results[0].diffs
+    doc_outputs.update_documents(results)
+    assert doc.read_text() == '- an item:\n\n  <!-- output: python -c "print(2.0)" -->\n  ```\n  2.0\n  ```\n'

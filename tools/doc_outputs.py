@@ -102,7 +102,7 @@ DOC_GLOBS = ("README.md", "docs/*.md")
 #: seconds one example may run before it is reported as a failure
 COMMAND_TIMEOUT = 600
 
-_FENCE = re.compile(r"^(`{3,})\s*([\w+-]*)\s*$")
+_FENCE = re.compile(r"^([ \t]*)(`{3,})\s*([\w+-]*)\s*$")
 _MARKER_START = re.compile(r"^<!--\s*(output|python|not-output|measured)\s*:\s*(.*)$")
 _NUMBER = re.compile(r"(?<![\w.])[-+]?(?:\d+(?:,\d{3})*(?:\.\d*)?|\.\d+)(?:[eE][-+]?\d+)?(?![\w])")
 _MASKED = "\x00masked\x00"
@@ -123,6 +123,7 @@ class Block:
     body_start: int = 0            # 0-based index of the first content line
     body_end: int = 0              # 0-based index of the closing fence
     text: str = ""
+    indent: str = ""               # a block inside a list item: its lines' indentation
 
     @property
     def where(self) -> str:
@@ -169,15 +170,15 @@ def parse_document(path: Path) -> list[Block]:
             continue
         f = _FENCE.match(line)
         if f:
-            fence, lang = f.group(1), f.group(2)
+            indent, fence, lang = f.group(1), f.group(2), f.group(3)
             j = i + 1
-            while j < len(lines) and not lines[j].startswith(fence):
+            while j < len(lines) and not lines[j].strip().startswith(fence):
                 j += 1
             if j == len(lines):
                 raise ValueError(f"{path}:{i + 1}: fenced block never closed")
             kind, command, options = marker if marker else (None, "", {})
-            blocks.append(Block(path, i + 1, lang, kind, command, options, i + 1, j,
-                                "\n".join(lines[i + 1:j])))
+            body = [ln[len(indent):] if ln.startswith(indent) else ln.lstrip() for ln in lines[i + 1:j]]
+            blocks.append(Block(path, i + 1, lang, kind, command, options, i + 1, j, "\n".join(body), indent))
             marker = None
             i = j + 1
             continue
@@ -524,7 +525,7 @@ def update_documents(results: list[Result]) -> list[Block]:
         for r in sorted(rs, key=lambda r: r.block.body_start, reverse=True):
             b = r.block
             old = [ln.rstrip() for ln in b.text.split("\n")] if b.text else []
-            lines[b.body_start:b.body_end] = updated_lines(b, old, r.now_lines)
+            lines[b.body_start:b.body_end] = [(b.indent + ln) if ln else ln for ln in updated_lines(b, old, r.now_lines)]
             changed.append(b)
         tmp = doc.with_name(doc.name + ".doc_outputs.tmp")
         tmp.write_text("\n".join(lines), encoding="utf-8")
