@@ -190,3 +190,9 @@ def test_a_block_inside_a_list_item_keeps_its_indentation(tmp_path):
     assert results[0].diffs
     doc_outputs.update_documents(results)
     assert doc.read_text() == '- an item:\n\n  <!-- output: python -c "print(2.0)" -->\n  ```\n  2.0\n  ```\n'
+
+
+def test_columns_and_a_blocks_own_tolerance():
+    b = doc_outputs.Block(Path("x.md"), 1, "", "output", "cmd", {"columns": ["1-6"], "rtol": ["0.1"]})
+    assert doc_outputs.select(b, "  9.84   0.0%\n 10.10   0.0%\n") == ["  9.84", " 10.10"]
+    assert not doc_outputs.compare(b, ["10.5"], ["10.0"], 0.1) and doc_outputs.compare(b, ["10.5"], ["10.0"])

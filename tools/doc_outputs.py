@@ -31,7 +31,9 @@ example must not write into the repository's own folders); the folder's and the 
 absolute paths in its output are written relative, as from the repository's root. Options:
 
 ``drop: REGEX``     lines of the output matching it are left out (repeatable; e.g. the ``wrote`` lines)
-``lines: A-B``      only these lines (1-based, inclusive) of what is left
+``lines: A-B``      only these lines (1-based, inclusive) of what is left (``A-``: to the end)
+``columns: A-B``    only these character columns of each line (1-based, inclusive)
+``rtol: X``         this block's relative tolerance instead of ``RTOL`` (say why beside it)
 ``mask: REGEX``     its group is a machine measurement (a timing): kept as the doc prints it and never
                     compared; ``--update`` keeps the doc's value where the line still has one
 ``exit: N``         the exit status the example shows (default 0; anything else is a difference)
@@ -51,7 +53,8 @@ Comparison
 Lines are compared one by one, runs of blanks taken as one (column widths follow the numbers).
 The text between numbers must be equal; each number must agree within ``RTOL`` of the larger
 magnitude plus one unit of its last printed digit (so that a value rounding the other way passes,
-``0.0`` against ``-0.0`` included). ``RTOL`` below is the one place the tolerance is stated.
+``0.0`` against ``-0.0`` included). ``RTOL`` below is the one place the tolerance is stated; a block
+needing another says so in its ``rtol:`` option (none does).
 
 What is not checked
 -------------------
@@ -353,6 +356,10 @@ def select(block: Block, stdout: str) -> list[str]:
     if span:
         a, _, b = span.partition("-")
         lines = lines[int(a) - 1:int(b) if b else None]
+    span = block.option("columns")
+    if span:
+        a, _, b = span.partition("-")
+        lines = [ln[int(a) - 1:int(b) if b else None].rstrip() for ln in lines]
     return lines
 
 
@@ -507,7 +514,7 @@ def check_blocks(blocks: list[Block], jobs: int | None = None, verbose: bool = F
             diffs.append(f"exit status {run.returncode}, the doc shows {expected}:\n{run.stderr.rstrip()[-3000:]}")
         now = select(b, run.stdout)
         doc = [ln.rstrip() for ln in b.text.split("\n")] if b.text else []
-        diffs += compare(b, doc, now)
+        diffs += compare(b, doc, now, float(b.option("rtol", str(RTOL))))
         results.append(Result(b, run, diffs, now))
     return results
 
