@@ -196,3 +196,11 @@ def test_columns_and_a_blocks_own_tolerance():
     b = doc_outputs.Block(Path("x.md"), 1, "", "output", "cmd", {"columns": ["1-6"], "rtol": ["0.1"]})
     assert doc_outputs.select(b, "  9.84   0.0%\n 10.10   0.0%\n") == ["  9.84", " 10.10"]
     assert not doc_outputs.compare(b, ["10.5"], ["10.0"], 0.1) and doc_outputs.compare(b, ["10.5"], ["10.0"])
+
+
+def test_update_leaves_a_block_within_the_tolerance_unless_asked(tmp_path):
+    doc = tmp_path / "doc.md"
+    doc.write_text('<!-- output: python -c "print(1.0004)" -->\n```\n1.000\n```\n')
+    results = doc_outputs.check_blocks(doc_outputs.parse_document(doc), jobs=1)
+    assert not results[0].diffs and not doc_outputs.update_documents(results)
+    assert doc_outputs.update_documents(results, every=True) and "\n1.0004\n" in doc.read_text()

@@ -2,10 +2,13 @@
 
     .venv/bin/python tools/doc_outputs.py --check      # rerun every marked example, list differences (exit 1)
     .venv/bin/python tools/doc_outputs.py --update     # rerun them and rewrite the stale printed blocks
+    .venv/bin/python tools/doc_outputs.py --update --every   # ... and those within the tolerance too
     .venv/bin/python tools/doc_outputs.py --list       # the marked blocks and their commands
 
 ``tests/test_doc_outputs.py`` runs ``--check``'s comparison, so a printed table cannot go stale
 unnoticed: after a change to what a command prints, run ``--update`` and commit the docs with it.
+``--update`` leaves a block whose numbers all agree within the tolerance as it is (no diff for a
+last digit); a block whose command fails or exits otherwise than shown is listed, not rewritten.
 
 Markers
 -------
@@ -519,12 +522,13 @@ def check_blocks(blocks: list[Block], jobs: int | None = None, verbose: bool = F
     return results
 
 
-def update_documents(results: list[Result]) -> list[Block]:
-    """Rewrite each output block whose output changed; returns the blocks rewritten."""
+def update_documents(results: list[Result], every: bool = False) -> list[Block]:
+    """Rewrite each output block that differs (``every``: each one that ran as shown, also where its
+    numbers agree within the tolerance); returns the blocks rewritten."""
     changed: list[Block] = []
     by_doc: dict[Path, list[Result]] = {}
     for r in results:
-        if r.block.kind == "output" and r.diffs and r.run is not None and r.run.returncode == int(
+        if r.block.kind == "output" and (r.diffs or every) and r.run is not None and r.run.returncode == int(
                 r.block.option("exit", "0")):
             by_doc.setdefault(r.block.doc, []).append(r)
     for doc, rs in by_doc.items():
@@ -555,6 +559,8 @@ def main(argv: list[str] | None = None) -> int:
     g.add_argument("--update", action="store_true", help="rerun them and rewrite stale printed blocks")
     g.add_argument("--list", action="store_true", help="list the marked blocks and their commands")
     p.add_argument("-k", metavar="SUBSTRING", help="only blocks whose command or place contains it")
+    p.add_argument("--every", action="store_true",
+                   help="with --update: rewrite every block from its output, also those within the tolerance")
     p.add_argument("--jobs", type=int, default=None, help="examples run at once (default: up to 4, one per core)")
     args = p.parse_args(argv)
 
@@ -576,7 +582,7 @@ def main(argv: list[str] | None = None) -> int:
     results = check_blocks(blocks, jobs=args.jobs, verbose=True)
     stale = [r for r in results if r.diffs]
     if args.update:
-        changed = update_documents(results)
+        changed = update_documents(results, every=args.every)
         for b in changed:
             print(f"updated {b.where}: {b.command}")
         failed = [r for r in stale if r.block not in changed]
