@@ -89,8 +89,10 @@ def test_a_scene_run_and_the_modes_as_frames():
     df = run.to_dataframe()
     assert df.shape[0] == len(run.time) and "m1_hdm_force_N" in df and df.attrs["units"]["m1_hdm_track_flow_cm3_per_s"] == "cm^3/s"
     modes = modal_result().to_dataframe()
-    assert modes.shape == (6, 5 + 3)  # two methods x three modes; method, mode, f, zeta, decoupling, 3 shares
+    # two methods x three modes; method, mode, f, zeta, decoupling, body share, 3 DOF shares
+    assert modes.shape == (6, 6 + 3)
     assert list(modes["method"]) == [0, 0, 0, 1, 1, 1] and modes.attrs["units"]["x_pct"] == "%"
+    assert modes.attrs["units"]["body_share_pct"] == "%"
 
 
 def test_without_pandas_the_error_names_the_extra(monkeypatch):
