@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import re
 import shlex
 import sys
 from collections.abc import Callable
@@ -21,9 +22,18 @@ COMMON_OPTIONS.add_argument("--debug", action="store_true", default=argparse.SUP
                             help="print the full traceback of an internal error")
 
 
+#: what argparse must read as a value, not an option: a dash and a digit (``-1e-5``, ``-5mm``, ``-.5``).
+#: argparse's own pattern takes only ``-1`` and ``-1.5``, so ``--rtol -1e-5`` was "expected one
+#: argument" instead of the option's own check of the value; no option of hdm-mj starts with a digit
+NEGATIVE_NUMBER = re.compile(r"^-\.?\d")
+
+
 def add_command(sub, name: str, **kw) -> argparse.ArgumentParser:
-    """A subcommand parser with the options every command takes."""
-    return sub.add_parser(name, parents=[COMMON_OPTIONS], **kw)
+    """A subcommand parser with the options every command takes; a negative number (``-1e-5``)
+    is a value it hands to the option's type, which refuses it by value and name."""
+    parser = sub.add_parser(name, parents=[COMMON_OPTIONS], **kw)
+    parser._negative_number_matcher = NEGATIVE_NUMBER  # argparse's hook for this, private but stable
+    return parser
 
 
 def typed(parse: Callable, option: str, **kw) -> Callable[[str], object]:

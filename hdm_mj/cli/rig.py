@@ -91,12 +91,13 @@ def register(sub) -> None:
 
 def _add_rtol_option(parser) -> None:
     from ..rig import DEFAULT_RTOL
-    from ..rig.checks import MAX_RTOL
+    from ..rig.checks import MAX_RTOL, MIN_RTOL
 
-    parser.add_argument("--rtol", type=typed(finite_float, "--rtol", minimum=0.0, maximum=MAX_RTOL),
+    parser.add_argument("--rtol", type=typed(finite_float, "--rtol", minimum=MIN_RTOL, exclusive=False,
+                                             maximum=MAX_RTOL),
                         default=DEFAULT_RTOL,
                         help=f"relative tolerance on each case's K* (settling plus discretisation, both estimated "
-                             f"and reported; default {DEFAULT_RTOL:g}, at most {MAX_RTOL:g})")
+                             f"and reported; default {DEFAULT_RTOL:g}, from {MIN_RTOL:g} to {MAX_RTOL:g})")
 
 
 def _default_workers() -> int:

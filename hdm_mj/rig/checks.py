@@ -20,10 +20,15 @@ from ..errors import ParameterError
 from ..units import in_unit
 
 __all__ = ["positive", "positive_number", "non_negative", "positive_int", "tolerance", "harmonic_cases", "check_stroke",
-           "extrapolated_frequencies", "check_work", "MAX_RTOL", "MAX_CASE_STEPS"]
+           "extrapolated_frequencies", "check_work", "MAX_RTOL", "MIN_RTOL", "MAX_CASE_STEPS"]
 
 #: the loosest tolerance accepted: beyond it K* would not mean much
 MAX_RTOL = 1e-2
+#: the tightest tolerance accepted: double-precision RK4 resolves K* to about 1e-11 (on wang2005 at
+#: 10 Hz the planned steps per period grow as rtol^-1/4 down to 1e-11, then jump to the cap of
+#: 524,288 at 1e-12, where round-off, not the step, limits the error estimate), so a tighter rtol
+#: could never be met and would only be refused later as a frequency's work
+MIN_RTOL = 1e-10
 #: RK4 steps a harmonic case may be planned to take at the most (its settling budget at the coarse
 #: and the doubled level): about 10^7 steps take a few minutes of one core on the 20-state default
 #: mount; beyond 5e7 (wang2005 above ~3e5 Hz, where its slow fluid poles span millions of periods)
@@ -78,9 +83,10 @@ def positive_int(name: str, value, *, minimum: int = 1) -> int:
 
 
 def tolerance(rtol) -> float:
-    """A relative tolerance on K*: finite, > 0 and at most :data:`MAX_RTOL`."""
-    if isinstance(rtol, bool) or not isinstance(rtol, numbers.Real) or not (0 < rtol <= MAX_RTOL):
-        raise ParameterError(f"rtol = {rtol!r}: expected a relative tolerance > 0 and <= {MAX_RTOL:g}")
+    """A relative tolerance on K*: finite, from :data:`MIN_RTOL` to :data:`MAX_RTOL`."""
+    if isinstance(rtol, bool) or not isinstance(rtol, numbers.Real) or not (MIN_RTOL <= rtol <= MAX_RTOL):
+        raise ParameterError(f"rtol = {rtol!r}: expected a relative tolerance from {MIN_RTOL:g} (what double "
+                             f"precision resolves) to {MAX_RTOL:g}")
     return float(rtol)
 
 
@@ -95,16 +101,26 @@ def harmonic_cases(freq_hz, amp_m, preload_n) -> tuple[np.ndarray, np.ndarray, n
     return np.repeat(f, a.size * p.size), np.tile(np.repeat(a, p.size), f.size), np.tile(p, f.size * a.size)
 
 
-def check_work(freq_hz: np.ndarray, steps_per_period: np.ndarray, max_windows: np.ndarray) -> None:
-    """Refuse a case whose planned RK4 steps exceed :data:`MAX_CASE_STEPS` (named, before running)."""
+def check_work(freq_hz: np.ndarray, steps_per_period: np.ndarray, max_windows: np.ndarray, *,
+               rtol: float | None = None) -> None:
+    """Refuse a case whose planned RK4 steps exceed :data:`MAX_CASE_STEPS` (named, before running).
+
+    The steps grow with the frequency and as the tolerance tightens; a tolerance tighter than the
+    default is named first, since that is the value the user chose."""
+    from .plan import DEFAULT_RTOL
+
     work = 3.0 * np.asarray(steps_per_period, float) * np.asarray(max_windows, float)  # levels n and 2n
     if np.any(work > MAX_CASE_STEPS):
         k = int(np.argmax(work))
-        raise ParameterError(
-            f"freq_hz = {freq_hz[k]:g} Hz: the time-domain test would be planned for up to {work[k]:.2g} RK4 steps "
-            f"(settling over {int(max_windows[k])} periods of {int(steps_per_period[k])} steps, at two levels), beyond "
-            f"the {MAX_CASE_STEPS:.0e} a case may take; use the linear method (sweep --method linear) at this "
-            f"frequency")
+        planned = (f"the time-domain test would be planned for up to {work[k]:.2g} RK4 steps (settling over "
+                   f"{int(max_windows[k])} periods of {int(steps_per_period[k])} steps, at two levels), beyond the "
+                   f"{MAX_CASE_STEPS:.0e} a case may take")
+        if rtol is not None and rtol < DEFAULT_RTOL:
+            raise ParameterError(f"rtol = {rtol:g} (--rtol): at freq_hz = {freq_hz[k]:g} Hz {planned}; a tolerance "
+                                 f"this tight needs the steps: give a larger rtol (default {DEFAULT_RTOL:g}) or use "
+                                 f"the linear method (sweep --method linear)")
+        raise ParameterError(f"freq_hz = {freq_hz[k]:g} Hz: {planned}; use the linear method (sweep --method linear) "
+                             f"at this frequency")
 
 
 def check_stroke(model, d_min: float, d_max: float, what: str) -> None:

@@ -118,7 +118,7 @@ def harmonic_batch(model: MountModel, F, A, P, *, rtol: float, workers: int = 1)
             d0[part], steps[part], wmin[part], wmax[part], decay[part] = (
                 deflection, pl.steps.steps_per_period, pl.steps.min_windows, pl.steps.max_windows, pl.steps.decay)
     checks.check_stroke(model, float(d0.min()), float((d0 + 2 * A).max()), f"mount '{model.name}'")
-    checks.check_work(F, steps, wmax)
+    checks.check_work(F, steps, wmax, rtol=rtol)
     return CaseBatch(x0, d0, A, 2 * np.pi * F, P, steps, wmin, wmax, H0, D, np.full(N, rtol), decay)
 
 

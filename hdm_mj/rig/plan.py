@@ -33,9 +33,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import ComputationError
+from ..errors import ComputationError, ParameterError
 from .lanes import RESOLUTION_SHARE, RICHARDSON_DIVISOR
-from .linear import DrivenLinearSystem, settle_time_constant
+from .linear import DrivenLinearSystem, moving_poles, settle_time_constant
 from .planning_kernels import kernels
 
 __all__ = ["StepPlan", "CasePlan", "FixedSettlingPlan", "plan_steps", "plan_cases", "fixed_settling_plan",
@@ -86,6 +86,30 @@ def _stable_steps(freq: np.ndarray, poles: np.ndarray) -> np.ndarray:
     return kernels(f.size).stable_steps(f, np.ascontiguousarray(p[np.argsort(-np.abs(p), kind="stable")]), _TRIED)
 
 
+def check_slowest_frequency(freq_hz, system: DrivenLinearSystem) -> None:
+    """Refuse a frequency so low that no step count of :data:`_TRIED` keeps RK4 stable over a
+    period on the mount's fastest pole (named, before planning).
+
+    At such a frequency (wang2005 below about 3e-5 Hz) the plan's period map R^n0 overflows and the
+    plan came out "not finite", with numpy's overflow warnings: the frequency is the cause, and the
+    test it asks for is quasi-static.
+    """
+    f = np.ascontiguousarray(np.atleast_1d(np.asarray(freq_hz, float)).ravel())
+    poles = moving_poles(system.poles())
+    if f.size == 0 or poles.size == 0:
+        return
+    stable = _stable_steps(f, poles)
+    fastest = float(np.abs(poles).max())
+    slow = stable >= _TRIED[-1]
+    if slow.any():
+        k = int(np.argmin(np.where(slow, f, np.inf)))
+        raise ParameterError(
+            f"freq_hz = {f[k]:g} Hz: too slow for the time-domain rig: one period ({1 / f[k]:.3g} s) would need more "
+            f"than {int(_TRIED[-1]):,} RK4 steps to stay stable on the mount's fastest mode (time constant "
+            f"{1e3 / fastest:.3g} ms); a test this slow is quasi-static: use the static test (hdm-mj static) or the "
+            f"linear method (sweep --method linear)")
+
+
 def _target(rtol: float) -> float:
     """The linear model's RK4 error in K that 2 n0 steps must meet (see :func:`plan_steps`)."""
     if not (rtol > 0 and math.isfinite(rtol)):
@@ -107,10 +131,12 @@ def plan_steps(freq_hz, system: DrivenLinearSystem, *, rtol: float = DEFAULT_RTO
     f = np.ascontiguousarray(np.atleast_1d(np.asarray(freq_hz, float)).ravel())
     target = _target(rtol)
     system.settle_time_constants()  # refuses an unstable or undamped linearisation, naming its poles
+    check_slowest_frequency(f, system)
     try:
-        dt, n0, wmax, err, decay = kernels(f.size).plan_frequencies(
-            f, *system._planning, _TRIED, int(min_steps_per_period), target, MAX_STEPS_PER_PERIOD,
-            math.log(1.0 / rtol), int(min_windows))
+        with np.errstate(all="ignore"):  # a non-finite error is refused below, by name
+            dt, n0, wmax, err, decay = kernels(f.size).plan_frequencies(
+                f, *system._planning, _TRIED, int(min_steps_per_period), target, MAX_STEPS_PER_PERIOD,
+                math.log(1.0 / rtol), int(min_windows))
     except (ZeroDivisionError, OverflowError):  # uncompiled: Python raises where IEEE gives inf or NaN
         err = np.full(f.shape, np.nan)
     bad = ~np.isfinite(err)
@@ -184,10 +210,14 @@ def plan_cases(system: DrivenLinearSystem, x_eq: np.ndarray, freq_hz, amp_m, *, 
         raise ValueError(f"plan_cases: observers {mask.shape} and x_eq {x_eq.shape} must have the system's "
                          f"{system.n} states")
     system.settle_time_constants()  # refuses an unstable or undamped linearisation, naming its poles
+    check_slowest_frequency(f, system)
     try:
-        dt, n0, wmax, err, decay, x0, H0, D, bad = kernels(f.size).plan_cases_kernel(
-            f, X, *system._planning, _TRIED, target, MAX_STEPS_PER_PERIOD, math.log(1.0 / rtol), system._projector,
-            system._held_state, x_eq, mask)
+        # a non-finite plan is refused below, by name; numpy's scalar overflow warnings (the
+        # uncompiled kernel) would only print raw lines before that message
+        with np.errstate(all="ignore"):
+            dt, n0, wmax, err, decay, x0, H0, D, bad = kernels(f.size).plan_cases_kernel(
+                f, X, *system._planning, _TRIED, target, MAX_STEPS_PER_PERIOD, math.log(1.0 / rtol),
+                system._projector, system._held_state, x_eq, mask)
     except (ZeroDivisionError, OverflowError):  # uncompiled: Python raises where IEEE gives inf or NaN
         bad = None
     if bad is None or bad >= 0:

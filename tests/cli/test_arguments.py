@@ -65,6 +65,32 @@ def test_bad_quantities_on_the_command_line_exit_2_naming_option_and_value(capsy
     assert message in err and "Traceback" not in err
 
 
+@pytest.mark.parametrize("argv, message", [
+    (["sweep", "wang2005", "--rtol", "-1e-5"], "--rtol '-1e-5': must be >= 1e-10"),
+    (["harmonic", "wang2005", "--freq", "-10Hz"], "--freq '-10Hz': must be > 0 Hz"),
+    (["sweep", "wang2005", "--amp", "-0.1", "--method", "linear"], "--amp '-0.1': values must be > 0"),
+    (["harmonic", "wang2005", "--freq", "10", "--preload", "-8e2"], "--preload '-8e2': must be >= 0"),
+])
+def test_a_negative_number_after_its_option_is_refused_by_value_and_name(capsys, argv, message):
+    """A negative number written after its option (``--rtol -1e-5``, not ``--rtol=-1e-5``) reaches the
+    option's own check, which names option and value; on a59f36f argparse read "-1e-5", "-10Hz" and
+    "-8e2" as options and said only "expected one argument". The reference is the option's message
+    for the same value written with "=" (the other test above)."""
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert message in err and "expected one argument" not in err
+
+
+def test_a_tolerance_below_what_double_precision_resolves_is_refused_as_rtol(capsys):
+    """``--rtol 1e-15`` is refused as an rtol (exit 2, naming --rtol and the floor), before any
+    frequency is planned; on a59f36f it was reported as "freq_hz = 10 Hz: ... RK4 steps", a frequency
+    problem. The floor is independent of the frequency: the same message at 1 Hz and at 100 Hz."""
+    for freq in ("1", "100"):
+        assert main(["sweep", "wang2005", "--freq", freq, "--amp", "0.1", "--rtol", "1e-15", "--no-progress"]) == 2
+        err = capsys.readouterr().err
+        assert "--rtol '1e-15': must be >= 1e-10" in err and "freq_hz" not in err
+
+
 def _run(tmp_path, name, argv):
     out = tmp_path / name
     assert main([*argv, "--out", str(out)]) == 0

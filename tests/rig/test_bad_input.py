@@ -43,9 +43,10 @@ API_CASES = [
     (lambda m: sweep(m, [10.0], [1e-3], [5000.0]), ["preload", "5000"]),
     (lambda m: sweep(m, [10.0], [6e-3], [800.0]), ["leaves the rubber static curve"]),
     (lambda m: sweep(m, [10.0], [1e-3], [800.0], method="fem"), ["method", "'fem'", "'time', 'linear'"]),
-    (lambda m: sweep(m, [10.0], [1e-3], [800.0], rtol=0.0), ["rtol", "0.0", "> 0"]),
+    (lambda m: sweep(m, [10.0], [1e-3], [800.0], rtol=0.0), ["rtol", "0.0", "from 1e-10"]),
+    (lambda m: sweep(m, [10.0], [1e-3], [800.0], rtol=1e-15), ["rtol", "1e-15", "from 1e-10"]),
     (lambda m: sweep(m, [10.0], [1e-3], [800.0], rtol=-1e-6), ["rtol", "-1e-06"]),
-    (lambda m: sweep(m, [10.0], [1e-3], [800.0], rtol=0.5), ["rtol", "0.5", "<= 0.01"]),
+    (lambda m: sweep(m, [10.0], [1e-3], [800.0], rtol=0.5), ["rtol", "0.5", "to 0.01"]),
     (lambda m: sweep(m, [10.0], [1e-3], [800.0], rtol=NAN), ["rtol", "nan"]),
     (lambda m: sweep(m, [10.0], [1e-3], [800.0], rtol="1e-5"), ["rtol", "'1e-5'"]),
     (lambda m: sweep(m, [10.0], [1e-3], [800.0], rtol=True), ["rtol", "True"]),
@@ -140,3 +141,41 @@ def test_harmonic_cases_are_the_grid_frequency_slowest_preload_fastest(freq, amp
     grid = np.meshgrid(np.atleast_1d(freq), np.atleast_1d(amp), np.atleast_1d(preload), indexing="ij")
     for expected, got in zip(grid, harmonic_cases(freq, amp, preload)):
         assert np.array_equal(expected.ravel(), got)
+
+
+def test_a_tight_rtol_that_needs_too_many_steps_is_named_as_the_cause():
+    """Where the step budget is exceeded only because rtol is tighter than the default, the refusal
+    names rtol first (the user's choice) and says a larger one helps; on a59f36f it named only the
+    frequency. Reference: the same case at the default rtol is planned without refusal."""
+    import numpy as np
+
+    from hdm_mj.mount import load_model
+    from hdm_mj.rig.harmonic import harmonic_batch
+    from hdm_mj.rig.plan import DEFAULT_RTOL
+
+    m = load_model("wang2005")
+    F, A, P = np.array([10.0]), np.array([1e-4]), np.array([800.0])
+    harmonic_batch(m, F, A, P, rtol=DEFAULT_RTOL)
+    with pytest.raises(ParameterError, match=r"rtol = 1e-10 \(--rtol\): at freq_hz = 10 Hz .*give a larger rtol"):
+        from hdm_mj.rig import checks
+
+        checks.check_work(F, np.array([524288]), np.array([40]), rtol=1e-10)
+
+
+@pytest.mark.parametrize("freq", [1e-5, 1e-9])
+def test_a_frequency_too_slow_for_the_rig_is_refused_by_name_without_raw_warnings(freq):
+    """A frequency so low that no RK4 step count keeps a period stable on the mount's fastest pole
+    is a ParameterError naming freq_hz and pointing to the static test, raised before planning and
+    with no numpy RuntimeWarning; on a59f36f it was a ComputationError "plan ... is not finite"
+    after thousands of overflow warnings. Reference: the stability count itself (plan._stable_steps,
+    the kernel's own rule), which at 1e-3 Hz is still a plan that runs."""
+    import warnings
+
+    from hdm_mj.mount import load_model
+    from hdm_mj.rig import dynamic_test
+
+    m = load_model("wang2005")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(ParameterError, match=rf"freq_hz = {freq:g} Hz: too slow for the time-domain rig.*static"):
+            dynamic_test(m, freq, 1e-3, 800.0)
