@@ -30,7 +30,7 @@ import numpy as np
 
 from .errors import ParameterError
 
-__all__ = ["ureg", "to_si", "accepts_quantities", "to_kelvin", "in_unit", "from_unit", "in_celsius", "column_name", "ENGINEERING_UNITS",
+__all__ = ["ureg", "to_si", "accepts_quantities", "to_kelvin", "temperature_argument", "in_unit", "from_unit", "in_celsius", "column_name", "ENGINEERING_UNITS",
            "N_PER_MM", "MM", "ParameterError"]
 
 N_PER_MM = 1e3  # N/m per N/mm
@@ -279,6 +279,43 @@ def to_kelvin(value, *, where: str, field: str) -> float:
     _finite(kelvin, value, _label(where, field))
     if kelvin <= 0:
         raise ParameterError(f"{where}: field '{field}' = {value!r}: below absolute zero")
+    return kelvin
+
+
+def temperature_argument(value, *, where: str, field: str = "temperature") -> float | None:
+    """A temperature argument of the Python API in kelvin: None, a real number (K, the package's
+    SI), a pint Quantity of temperature (``Q_(80, "degC")``, ``Q_(353.15, "K")``, any registry) or
+    a string with its unit (``"80 degC"``).
+
+    pint's offset units are the trap here: ``Q_(80, "degC")`` converts to 353.15 K, but a
+    temperature *difference* (``delta_degC``, or what arithmetic on offset quantities gives)
+    converts to 80 K; a difference is refused, as are other dimensions, booleans, NaN and
+    temperatures at or below absolute zero, each naming ``where`` and ``field``.
+    """
+    if value is None:
+        return None
+    label = f"{where}: argument '{field}'"
+    if _is_quantity(value):
+        units = str(value.units)
+        if "delta" in units:
+            raise ParameterError(f"{label} = {value!r}: a temperature difference ({units}), not a temperature; "
+                                 f"give e.g. Quantity(80, 'degC') or Quantity(353.15, 'K')")
+        try:
+            kelvin = float(value.to("kelvin").magnitude)
+        except Exception:  # pint's DimensionalityError, or an array
+            raise ParameterError(f"{label} = {value!r}: expected one temperature (a Quantity in degC, K or degF), "
+                                 f"got {getattr(value, 'dimensionality', 'something else')}") from None
+    elif isinstance(value, str):
+        return to_kelvin(value, where=where, field=field)
+    elif isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, bool):
+        kelvin = float(value)
+    else:
+        raise ParameterError(f"{label} = {value!r}: expected a temperature in K (a number), a pint Quantity "
+                             f"(Quantity(80, 'degC')) or a string with its unit ('80 degC')")
+    _finite(kelvin, value, label)
+    if kelvin <= 0:
+        raise ParameterError(f"{label} = {value!r}: at or below absolute zero (a number means kelvin; for "
+                             f"degC give Quantity(80, 'degC') or '80 degC')")
     return kelvin
 
 

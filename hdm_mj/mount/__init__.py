@@ -8,15 +8,18 @@ __all__ = ["MountModel", "Equilibrium", "InputLayout", "build_mount_network", "O
            "MountParams", "RubberMount", "bundled_mounts", "load_mount", "ParameterError", "load_model"]
 
 
-def load_model(spec, *, temperature: float | None = None, fresh: bool = False) -> MountModel:
+def load_model(spec, *, temperature=None, fresh: bool = False) -> MountModel:
     """A :class:`MountModel` from a bundled name or a TOML path.
 
-    ``temperature`` (K) takes the fill's density, viscosity and vapour pressure from the file's
+    ``temperature`` (K as a number, a pint Quantity such as ``Q_(80, "degC")``, or ``"80 degC"``) takes the fill's density, viscosity and vapour pressure from the file's
     [fluid] temperature table (default: its reference temperature); files without such a table
     refuse it. Models are cached per file (and its modification time) and temperature, so that
     their compiled kernels are built once per process; pass ``fresh=True`` for a private copy whose
     network you mean to edit.
     """
+    from ..units import temperature_argument
+
+    temperature = temperature_argument(temperature, where="load_model")
     if fresh:
         return MountModel(_hdm(load_mount(spec, temperature=temperature), spec))
     from pathlib import Path

@@ -201,10 +201,14 @@ def bundled_mounts() -> list[str]:
     return sorted(p.name[:-5] for p in resources.files("hdm_mj.mount.data").iterdir() if p.name.endswith(".toml"))
 
 
-def load_mount(spec: str | Path, *, temperature: float | None = None) -> MountParams | RubberMount:
-    """Load a bundled parameter set by name, or a TOML file by path (``temperature`` in K, see
+def load_mount(spec: str | Path, *, temperature=None) -> MountParams | RubberMount:
+    """Load a bundled parameter set by name, or a TOML file by path (``temperature`` in K, a pint
+    Quantity or a string with its unit: :func:`~hdm_mj.units.temperature_argument`; see
     :func:`parse_mount`). The laws' fitted quantities are kept in the cache across processes
     (:mod:`~hdm_mj.mount.fitted`): a later load of the same file computes none of them."""
+    from ..units import temperature_argument
+
+    temperature = temperature_argument(temperature, where="load_mount")
     with persistent():
         return _load_mount(spec, temperature)
 

@@ -38,7 +38,7 @@ def test_the_bundled_mount_is_at_20_c_unless_asked():
 
 
 @pytest.mark.parametrize("T, needle", [(C + 120.0, "outside the fluid table"), (C - 40.0, "outside the fluid table"),
-                                       (math.nan, "outside the fluid table")])
+                                       (math.nan, "expected a finite number")])
 def test_temperatures_outside_the_table_are_refused(T, needle):
     with pytest.raises(ParameterError, match=needle):
         load_mount("wang2005", temperature=T)
@@ -146,3 +146,27 @@ def test_static_and_sweep_take_a_temperature_too(capsys):
     assert "peak loss angle" in hot and hot != cold
     assert main(["static", "wang2005", "--temperature", "150"]) == 2
     assert "outside the fluid table" in capsys.readouterr().err
+
+
+def test_load_model_takes_a_pint_temperature_in_degc_or_kelvin_and_refuses_a_difference():
+    """``load_model(temperature=Q_(80, "degC"))`` is the model at 353.15 K, the same object as for
+    the float 353.15 K and for "80 degC"; a temperature difference (delta_degC: what pint's offset
+    arithmetic gives) and a length are refused by name. On a59f36f every Quantity raised pint's raw
+    DimensionalityError ("to 'dimensionless'"). Reference: 80 degC = 353.15 K by definition, and the
+    fill's viscosity from the file's table at 80 degC (0.97 mm^2/s, read from wang2005.toml)."""
+    import pint
+
+    from hdm_mj.mount import load_model
+    from hdm_mj.units import ureg
+
+    own = pint.UnitRegistry()
+    models = [load_model("wang2005", temperature=t) for t in
+              (ureg.Quantity(80, "degC"), own.Quantity(80, "degC"), ureg.Quantity(353.15, "K"), "80 degC", 353.15)]
+    assert all(m is models[-1] for m in models)
+    assert models[0].params.temperature == 353.15
+    assert models[0].params.fluid.kinematic_viscosity == pytest.approx(0.97e-6, rel=1e-12)
+    for bad, words in ((ureg.Quantity(80, "delta_degC"), "temperature difference"), (ureg.Quantity(1, "m"), "[length]"),
+                       (True, "expected a temperature")):
+        with pytest.raises(ParameterError, match="load_model: argument 'temperature'") as exc:
+            load_model("wang2005", temperature=bad)
+        assert words in str(exc.value)
