@@ -45,7 +45,7 @@ ENGINEERING_UNITS: dict[str, float] = {
     # pressure, volume, flow
     "Pa": 1.0, "kPa": 1e3, "MPa": 1e6, "cm^3": 1e-6, "mm^3": 1e-9, "cm^3/s": 1e-6, "Pa/mm^3": 1e9,
     # area
-    "mm^2": 1e-6, "m^2": 1.0, "mm^2/s": 1e-6,
+    "mm^2": 1e-6, "m^2": 1.0, "mm^2/s": 1e-6, "kg/m^4": 1.0,
     # time, frequency, angle, mass
     "s": 1.0, "ms": 1e-3, "Hz": 1.0, "rad": 1.0, "deg": math.pi / 180.0, "kg": 1.0, "%": 1e-2, "1": 1.0,
 }

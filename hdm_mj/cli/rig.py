@@ -11,6 +11,9 @@ from .progress import fraction_bar
 __all__ = ["register"]
 
 MOUNT_HELP = "a bundled mount name (e.g. wang2005) or a mount TOML path"
+#: the preload of harmonic and sweep without --preload (N): the paper's (wang2005's Table 2 and
+#: rubber table are taken at it); said in the output when used, since it is rarely the user's own
+DEFAULT_PRELOAD = 800.0
 TEMPERATURE_HELP = ("fill temperature in degC, or with a unit (80degC, 353K): the fill's density, viscosity and "
                     "vapour pressure from the mount file's [fluid] temperature table (default: its reference temperature)")
 
@@ -52,7 +55,8 @@ def register(sub) -> None:
     h.add_argument("--amp", type=typed(finite_float, "--amp", unit="mm", minimum=0.0), default=1.0,
                    help="amplitude X in mm, half the peak-to-peak, or with a unit (1mm, 500um) (default 1)")
     h.add_argument("--preload", type=typed(finite_float, "--preload", unit="N", minimum=0.0, exclusive=False),
-                   default=800.0, help="static preload in N, compression, or with a unit (0.8kN) (default 800)")
+                   default=None, help=f"static preload in N, compression, or with a unit (0.8kN) (default "
+                                      f"{DEFAULT_PRELOAD:g}, the paper's; the output says when it is used)")
     h.add_argument("--temperature", type=typed(temperature, "--temperature"), default=None, help=TEMPERATURE_HELP)
     h.add_argument("--out", help="folder for harmonic.csv, harmonic.png and loop.png")
     add_measured_option(h, drawn_on="loop.png (the measured point at this frequency, amplitude and preload, as its "
@@ -69,8 +73,9 @@ def register(sub) -> None:
     w.add_argument("--amp", type=typed(number_list, "--amp", positive=True, unit="mm"), default="0.1,1.0",
                    help="amplitudes in mm, half the peak-to-peak, comma list, each bare or with a unit (100um,1mm) "
                         "(default 0.1,1.0)")
-    w.add_argument("--preload", type=typed(number_list, "--preload", positive=False, unit="N"), default="800",
-                   help="preloads in N, comma list, each bare or with a unit (0.8kN) (default 800)")
+    w.add_argument("--preload", type=typed(number_list, "--preload", positive=False, unit="N"), default=None,
+                   help=f"preloads in N, comma list, each bare or with a unit (0.8kN) (default {DEFAULT_PRELOAD:g}, the "
+                        f"paper's; the output says when it is used)")
     w.add_argument("--method", choices=("time", "linear"), default="time",
                    help="time: integrate the nonlinear model (amplitude dependent); linear: the graph's "
                         "linearisation at each preload")
@@ -113,7 +118,18 @@ def _warn(lines) -> None:
         print(f"hdm-mj: warning: {line}", file=sys.stderr)
 
 
-def _unsettled_error(res, what: str):
+def _preload_said(given, default_text: str) -> str:
+    """How the preload is shown: as given, or marked as the default."""
+    return default_text if given is not None else f"{default_text} (the default: give --preload for the installed one)"
+
+
+def _likely_cause(model, preloads) -> str:
+    """'; likely cause: ...' naming the mount's implausible values ('' when all are usual)."""
+    notes = model.plausibility_notes(preloads)
+    return f"; likely cause: {'; '.join(notes)}" if notes else ""
+
+
+def _unsettled_error(res, what: str, model=None):
     """Exit status 3 (ComputationError) when some cases are not trustworthy numbers."""
     import numpy as np
 
@@ -121,9 +137,11 @@ def _unsettled_error(res, what: str):
 
     bad = ~np.atleast_1d(res.settled)
     if bad.any():
+        cause = "" if model is None else _likely_cause(model, np.unique(res.preload_n))
         raise ComputationError(f"{what}: {int(bad.sum())} of {bad.size} cases did not settle or resolve to "
                                f"the tolerance (status: {', '.join(sorted(set(np.atleast_1d(res.status_name)[bad])))}); "
-                               "they are marked settled = 0 in the CSV; try a larger --rtol or a smaller amplitude")
+                               "they are marked settled = 0 in the CSV; try a larger --rtol or a smaller amplitude"
+                               + cause)
 
 
 def run_static(args) -> int:
@@ -136,6 +154,8 @@ def run_static(args) -> int:
     model = load_model(args.mount, temperature=args.temperature)
     st = static_test(model, amplitude_m=from_unit(args.amp, "mm"), ahead_of_time=True)
     print(format_static_test(st))
+    print(_figures(model, 0.0))
+    _warn(model.plausibility_notes([0.0]))
     if out is not None:
         from ..record.figures import save_figure, static_figure
 
@@ -154,18 +174,22 @@ def run_harmonic(args) -> int:
     out = output_folder(args)
     measured = read_measured(args)
     amp = from_unit(args.amp, "mm")
-    point = _measured_point(measured, args.freq, amp, args.preload)
+    preload = DEFAULT_PRELOAD if args.preload is None else args.preload
+    point = _measured_point(measured, args.freq, amp, preload)
     model = load_model(args.mount, temperature=args.temperature)
-    d = dynamic_test(model, args.freq, amp, args.preload, rtol=args.rtol)
+    d = dynamic_test(model, args.freq, amp, preload, rtol=args.rtol)
     if not d.settled:
         from ..errors import ComputationError
 
-        raise ComputationError(f"{model.name}: dynamic test {args.freq:g} Hz, {args.amp:g} mm, {args.preload:g} N "
+        raise ComputationError(f"{model.name}: dynamic test {args.freq:g} Hz, {args.amp:g} mm, {preload:g} N "
                                f"ended {d.status_name} (estimated error {format_error_estimate(d.error_estimate, '.2g')} against --rtol "
-                               f"{args.rtol:g}): no result written; try a larger --rtol or a smaller amplitude")
-    print(f"{model.name}: dynamic test {args.freq:g} Hz, amplitude {args.amp:g} mm, preload {args.preload:g} N")
+                               f"{args.rtol:g}): no result written; try a larger --rtol or a smaller amplitude"
+                               + _likely_cause(model, [preload]))
+    print(f"{model.name}: dynamic test {args.freq:g} Hz, amplitude {args.amp:g} mm, "
+          f"{_preload_said(args.preload, f'preload {preload:g} N')}")
     print(format_dynamic_test(d, cavitation=model.cavitation_report(d.t, d.outputs)))
     print(f"  settled: estimated error of K* {d.error_estimate:.1e} (rtol {args.rtol:g})")
+    print(_figures(model, preload))
     _warn(d.problems())
     if measured is not None:
         print(_compare_line(measured, point, d.K))
@@ -184,6 +208,13 @@ def run_harmonic(args) -> int:
         if args.rerun:
             print(f"  open the recording: {recording_hint(out.path / 'harmonic.rrd')}")
     return 0
+
+
+def _figures(model, preload: float) -> str:
+    """The mount's derived figures at ``preload`` with their verdicts (one line)."""
+    from ..mount.plausibility import describe_figures
+
+    return describe_figures(model.params, preload)
 
 
 def _measured_point(measured, freq_hz: float, amp_m: float, preload_n: float) -> int | None:
@@ -244,17 +275,20 @@ def run_sweep(args) -> int:
     measured = read_measured(args)
     model = load_model(args.mount, temperature=args.temperature)
     amps = from_unit(args.amp, "mm")
-    n_cases = len(args.freq) * len(amps) * len(args.preload)
+    preloads = np.array([DEFAULT_PRELOAD]) if args.preload is None else args.preload
+    n_cases = len(args.freq) * len(amps) * len(preloads)
     progress, close = fraction_bar(f"sweep {n_cases} cases", enabled=not args.no_progress and args.method == "time")
     try:
         with _sweep_runner(args) as runner:
-            run = sweep_job(model, args.freq, amps, args.preload, method=args.method, out=out, progress=progress,
+            run = sweep_job(model, args.freq, amps, preloads, method=args.method, out=out, progress=progress,
                             measured=measured, runner=runner, rtol=args.rtol,
                             workers=args.workers or _default_workers())
     finally:
         close()
     res = run.result
-    print(f"{model.name}: {res.K.size} cases, method {res.method}, {run.wall_s:.2f} s")
+    print(f"{model.name}: {res.K.size} cases, method {res.method}, {run.wall_s:.2f} s"
+          + ("" if args.preload is not None else f"; preload {DEFAULT_PRELOAD:g} N (the default: give --preload for "
+                                                   f"the installed one)"))
     print(format_sweep_peaks(res, peaks=sweep_peaks(model, res)))
     cavitation = res.cavitation_line()
     if cavitation:
@@ -262,6 +296,8 @@ def run_sweep(args) -> int:
     if res.method == "time":
         print(f"  settled {int(np.sum(res.settled))} of {res.K.size} cases; "
               f"{format_largest_error(res.error_estimate, res.settled)} (rtol {args.rtol:g})")
+    for p in np.unique(res.preload_n):
+        print(_figures(model, float(p)))
     _warn(res.problems())
     if measured is not None:
         print(_sweep_compare_line(measured, res))
@@ -270,7 +306,7 @@ def run_sweep(args) -> int:
 
         run.files["report.html"] = sweep_report(run, out, mount_spec=args.mount)
     finish_output(out, run.files.values())
-    _unsettled_error(res, f"{model.name}: sweep")
+    _unsettled_error(res, f"{model.name}: sweep", model)
     return 0
 
 

@@ -164,6 +164,27 @@ class MountModel:
         """The report of a record of ``span`` seconds from the values of :meth:`cavitation_statistics`."""
         return report_from_statistics(values, span)
 
+    # -- physical plausibility (notes, not refusals: hdm_mj.mount.plausibility) ---------------
+    def derived_figures(self, preload: float = 800.0):
+        """Track resonance, static rate, piston area, chamber stiffnesses ... at ``preload`` (N), each
+        with its verdict against the usual ranges of a mount (:mod:`.plausibility`)."""
+        from .plausibility import derived_figures
+
+        return derived_figures(self.params, preload)
+
+    def plausibility_notes(self, preloads=(800.0,)) -> list[str]:
+        """The notes on figures far outside a mount's usual ranges, each once over ``preloads``."""
+        from .plausibility import plausibility_notes
+
+        return plausibility_notes(self.params, preloads)
+
+    def pressure_note(self, p_upper_min: float, where: str = "") -> str | None:
+        """The note on a lowest upper-chamber gauge pressure (Pa) below zero absolute in a model
+        without cavitation (None otherwise)."""
+        from .plausibility import pressure_note
+
+        return pressure_note(self.params, p_upper_min, where)
+
     # -- range of validity ------------------------------------------------------------------
     def stroke_limits(self) -> tuple[float, float]:
         """Deflection range (m) inside which the mount's laws hold (see the parameter set's

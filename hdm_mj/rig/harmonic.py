@@ -18,8 +18,8 @@ import weakref
 import numpy as np
 
 from ..mount import MountModel
-from ..errors import ParameterError
-from ..units import accepts_quantities
+from ..errors import ComputationError, ParameterError
+from ..units import accepts_quantities, in_unit
 from . import checks
 from .lanes import SETTLED
 from .engine import CaseBatch, Engine
@@ -83,6 +83,22 @@ def harmonic_batch(model: MountModel, F, A, P, *, rtol: float, workers: int = 1)
     states, 70 us at wang2005's 19), and a thread pool costs about 0.5 ms: measured 22 Dec 2026 on
     two shared cores, two threads against one, wang2005 at 16 / 32 / 64 / 256 frequencies
     1.03 / 1.13 / 1.40 / 1.54x, the 3-state lumped mount 0.55x at 128 and 1.13x at 1024."""
+    try:
+        return _harmonic_batch(model, F, A, P, rtol=rtol, workers=workers)
+    except (ComputationError, ParameterError) as exc:
+        raise with_likely_cause(exc, model, P) from None
+
+
+def with_likely_cause(exc: Exception, model: MountModel, preloads) -> Exception:
+    """``exc`` with the mount's implausible values named as the likely cause (the same exception
+    where the mount's figures are all in their usual ranges)."""
+    notes = model.plausibility_notes(np.unique(preloads))
+    if not notes:
+        return exc
+    return type(exc)(f"{exc}; likely cause: {'; '.join(notes)}")
+
+
+def _harmonic_batch(model: MountModel, F, A, P, *, rtol: float, workers: int = 1) -> CaseBatch:
     N = F.size
     observers = engine_for(model).observers
     planned = []  # (cases, plan, equilibrium deflection)
@@ -141,20 +157,56 @@ def sweep(model: MountModel, freq_hz, amp_m, preload_n, *, method: str = "time",
     extrapolated = checks.extrapolated_frequencies(model, F)
     if method == "linear":
         K = np.empty(F.size, complex)
+        p_min = np.empty(F.size)
         for p in np.unique(P):
             m = P == p
             K[m] = model.linear_complex_stiffness(F[m], float(p))
+            p_min[m] = _linear_lowest_pressure(model, F[m], A[m], float(p))
+        notes = _notes(model, P, p_min, F, A, "estimated by the linearisation")
         return SweepResult(model.name, "linear", F, A, P, K, {"rtol": 0.0}, status=np.full(F.size, SETTLED),
-                           error_estimate=np.zeros(F.size), extrapolated=extrapolated)
+                           error_estimate=np.zeros(F.size), extrapolated=extrapolated, notes=notes)
     batch = harmonic_batch(model, F, A, P, rtol=rtol, workers=workers)
     groups = min(F.size, max(4 * workers if workers > 1 else 1, 10 if progress is not None else 1))
     statistics = model.cavitation_statistics()
-    r = engine_for(model).run(batch, workers=workers, groups=groups, progress=progress, monitors=statistics or ())
+    # without the cavitation model nothing floors the chamber pressure: the engine keeps each case's
+    # lowest upper-chamber pressure as it integrates (no extra period) for the plausibility note
+    monitors = statistics or ((model.output_names.index("p_upper"), "min", 0.0),)
+    r = engine_for(model).run(batch, workers=workers, groups=groups, progress=progress, monitors=monitors)
     info = {"rtol": rtol, "workers": workers, "steps": int(r.steps.sum()), "windows": int(r.windows.sum())}
+    p_min = np.full(F.size, np.nan) if statistics else np.asarray(r.monitors, float)[:, 0]
     return SweepResult(model.name, "time", F, A, P, r.K, info, status=r.status,
                        error_estimate=r.settle_error + np.nan_to_num(r.resolution_error, nan=np.inf),
                        extrapolated=extrapolated,
-                       cavitation=None if statistics is None else _sweep_cavitation(model, batch, r))
+                       cavitation=None if statistics is None else _sweep_cavitation(model, batch, r),
+                       notes=_notes(model, P, p_min, F, A, "over a settled period"))
+
+
+def _linear_lowest_pressure(model: MountModel, F, A, preload: float) -> np.ndarray:
+    """The linearisation's lowest upper-chamber gauge pressure (Pa) of the drive x = d0 + X (1 - cos):
+    the rest pressure at the mean deflection d0 + X less X |H_p(j w)| (H_p from deflection to the
+    upper chamber's pressure); exact for a linear lumped mount."""
+    lin = model.linearized(preload)
+    eq = model.equilibrium(preload)
+    h = lin.frequency_response(2 * np.pi * np.asarray(F, float), input={"x": 1.0, "v": lambda s: s}, output="K_up.e")
+    lo, hi = model.stroke_limits()
+    mean = np.array([model.rest(min(max(eq.deflection + a, lo), hi), preload).pressure for a in A])
+    return mean - np.asarray(A) * np.abs(h)
+
+
+def _notes(model: MountModel, P, p_min, F, A, how: str) -> tuple[str, ...]:
+    """The mount's plausibility notes at the preloads, and the note on cases whose upper chamber went
+    below zero absolute pressure without a cavitation model (each once)."""
+    notes = model.plausibility_notes(np.unique(P))
+    p_min = np.asarray(p_min, float)
+    p_min = np.where(np.isfinite(p_min), p_min, np.nan)  # a diverged case is reported as such, not here
+    if np.isfinite(p_min).any():
+        k = int(np.nanargmin(p_min))
+        hit = int(np.sum(np.nan_to_num(p_min, nan=0.0) < -101325.0))
+        note = model.pressure_note(float(p_min[k]), f" in {hit} of {p_min.size} cases ({how}; lowest at {F[k]:.4g} Hz, "
+                                                    f"{in_unit(A[k], 'mm'):g} mm, {P[k]:g} N)")
+        if note is not None:
+            notes.append(note)
+    return tuple(notes)
 
 
 def _sweep_cavitation(model: MountModel, batch: CaseBatch, r) -> dict[str, np.ndarray]:
@@ -196,8 +248,11 @@ def dynamic_test(model: MountModel, freq_hz: float, amp_m: float, preload_n: flo
     w = batch.omega[0]
     outputs = {name: ys[:, j] for j, name in enumerate(model.output_names)}
     states = {name: xs[:, j] for j, name in enumerate(model.compiled.state_names)}
+    notes = model.plausibility_notes(P)
+    pressure = model.pressure_note(float(np.min(outputs["p_upper"])), " over the recorded periods")
     return DynamicTestResult(model.name, float(F[0]), float(A[0]), float(P[0]), complex(r.K[0]), t,
                              batch.d0[0] + A[0] * (1 - np.cos(w * t)), A[0] * w * np.sin(w * t), outputs, states,
                              status=int(r.status[0]),
                              error_estimate=float(r.settle_error[0] + np.nan_to_num(r.resolution_error[0], nan=np.inf)),
-                             extrapolated=bool(checks.extrapolated_frequencies(model, F)[0]))
+                             extrapolated=bool(checks.extrapolated_frequencies(model, F)[0]),
+                             notes=tuple(notes + ([pressure] if pressure else [])))

@@ -62,6 +62,8 @@ class RunQuality:
     status: np.ndarray | int = field(default=SETTLED, kw_only=True)
     error_estimate: np.ndarray | float = field(default=np.nan, kw_only=True)
     extrapolated: np.ndarray | bool = field(default=False, kw_only=True)
+    #: physical-plausibility notes on the mount and the run (hdm_mj.mount.plausibility), each once
+    notes: tuple = field(default=(), kw_only=True)
 
     @property
     def settled(self):
@@ -86,7 +88,7 @@ class RunQuality:
         if extrap.any():
             lines.append(f"{int(extrap.sum())} of {status.size} cases outside the rubber's identified dynamic data "
                          "(frequency extrapolated by the viscoelastic fit)")
-        return lines
+        return lines + list(self.notes)
 
 
 @dataclass
