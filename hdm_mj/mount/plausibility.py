@@ -72,7 +72,7 @@ USUAL_RANGES: dict[str, UsualRange] = {
                                   "check the track's length and area, the fill and the chamber stiffnesses "
                                   "(a unit slip moves it by sqrt(1000) or 1000)"),
     # rates 61-513 N/mm (field practice), 155 N/mm (wang2005), 250 N/mm (notes)
-    "static_rate": UsualRange("static rate", "N/mm", 20e3, 5e6),
+    "static_rate": UsualRange("static rate (tangent, fluid at rest)", "N/mm", 20e3, 5e6),
     "rubber_rate": UsualRange("rubber rate", "N/mm", 20e3, 5e6, "a unit slip? (a bare stiffness is N/m: "
                                                                  "250 N/mm is \"250 N/mm\" or 250e3)"),
     # 2350-2505 mm^2 (wang2005), 5000 mm^2 (notes): diameters 20-195 mm
@@ -150,23 +150,23 @@ def derived_figures(params, preload: float = 800.0) -> list[DerivedFigure]:
     if params.form != "identified":
         return []
     from ..errors import ParameterError
-    from .equilibrium import equilibrium, rest, rest_force
+    from .equilibrium import equilibrium
 
     out: dict[str, float] = {}
-    laws = params.rest_laws()
     try:
         k_up = params.upper.stiffness_at(preload)[0]
         out["track_frequency"] = params.track_frequency(preload)
     except (ParameterError, ValueError, ZeroDivisionError):
         k_up = None
     try:
-        d = equilibrium(laws, preload, name=params.name).deflection if k_up is not None else 0.0
-        h = 1e-5  # 0.01 mm: the static rate as the tables' slope, far above the root searches' tolerance
-        lo, hi = params.stroke_limits()
-        a_, b_ = max(lo, d - h), min(hi, d + h)
-        out["static_rate"] = (rest_force(laws, rest(laws, b_, preload)) - rest_force(laws, rest(laws, a_, preload))) / (b_ - a_)
-        out["rubber_rate"] = float(params.static_curve.slope(d))
-        out["piston_area"] = float(params.piston_curve(d))
+        # unloaded: no root search (the warm static command loads no scipy)
+        d = 0.0 if preload == 0 or k_up is None else equilibrium(params.rest_laws(), preload, name=params.name).deflection
+        k_r, area = float(params.static_curve.slope(d)), float(params.piston_curve(d))
+        out["rubber_rate"], out["piston_area"] = k_r, area
+        if k_up is not None:
+            # fluid at rest: both chambers at one pressure, so they act in series on the swept volume
+            # (the rest pressure's p dA_p/dd term is left out: a few kPa times the area's slope)
+            out["static_rate"] = k_r + area * area * k_up * params.lower.stiffness / (k_up + params.lower.stiffness)
     except (ParameterError, ValueError, ZeroDivisionError, RuntimeError):
         pass
     if k_up is not None:
@@ -210,7 +210,7 @@ def describe_figures(params, preload: float = 800.0) -> str:
     figs = derived_figures(params, preload)
     if not figs:
         return ""
-    short = {"track_frequency": "track resonance", "static_rate": "static rate", "rubber_rate": "rubber",
+    short = {"track_frequency": "track resonance", "static_rate": "static rate (tangent)", "rubber_rate": "rubber",
              "piston_area": "piston area", "upper_stiffness": "upper chamber", "lower_stiffness": "lower chamber",
              "fluid_rubber_ratio": "fluid/rubber", "track_inertance": "track inertance", "track_length": "track",
              "track_area": "x"}

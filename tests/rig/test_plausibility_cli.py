@@ -18,7 +18,7 @@ def test_static_prints_the_mounts_figures_and_their_verdict(capsys):
     closed forms (15 Hz, 262 N/mm: sqrt((1/C1 + 1/C2)/I)/2 pi and K_r + A^2/(C1 + C2))."""
     assert main(["static", LUMPED]) == 0
     out = capsys.readouterr().out
-    assert "mount at 0 N: track resonance 15 Hz, static rate 262 N/mm" in out
+    assert "mount at 0 N: track resonance 15 Hz, static rate (tangent) 262 N/mm" in out
     assert "all in the usual ranges of a mount" in out
 
 
