@@ -182,13 +182,14 @@ def derived_figures(params, preload: float = 800.0) -> list[DerivedFigure]:
 
 
 def plausibility_notes(params, preloads=(800.0,)) -> list[str]:
-    """The notes of :func:`derived_figures` outside their usual ranges, each once over ``preloads``."""
+    """The notes of :func:`derived_figures` outside their usual ranges, each once over ``preloads``,
+    each naming the file (or bundled set) the value came from."""
     notes: dict[str, str] = {}
     for p in preloads:
         for fig in derived_figures(params, float(p)):
             note = fig.note()
             if note is not None and fig.key not in notes:
-                notes[fig.key] = note
+                notes[fig.key] = f"{params.source}: {note}" if params.source else note
     return list(notes.values())
 
 

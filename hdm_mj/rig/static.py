@@ -13,11 +13,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import ComputationError
+from ..errors import ComputationError, ParameterError
 from ..mount import MountModel
 from ..units import accepts_quantities
 from . import checks
-from .harmonic import engine_for, operating_point
+from .harmonic import engine_for, operating_point, with_likely_cause
 from .plan import DEFAULT_RTOL, plan_steps
 from .results import StaticTestResult
 
@@ -56,7 +56,11 @@ def static_test(model: MountModel, *, amplitude_m: float = DEFAULT_STATIC_AMPLIT
     X1 = checks.positive_number("amplitude_m", amplitude_m, "mm")
     samples = checks.positive_int("samples", samples, minimum=3)
     checks.check_stroke(model, 0.0, 2 * X1, f"static test of '{model.name}'")
-    plan = plan_steps([LOADING_FREQUENCY], operating_point(model, 0.0)[1], rtol=checks.tolerance(rtol))
+    rtol = checks.tolerance(rtol)
+    try:
+        plan = plan_steps([LOADING_FREQUENCY], operating_point(model, 0.0)[1], rtol=rtol)
+    except (ComputationError, ParameterError) as exc:
+        raise with_likely_cause(exc, model, [0.0]) from None
     every = -(-2 * int(plan.steps_per_period[0]) // (samples - 1))
     steps = every * (samples - 1)
     dt = LOADING_PERIOD / steps
@@ -70,8 +74,8 @@ def static_test(model: MountModel, *, amplitude_m: float = DEFAULT_STATIC_AMPLIT
     last = model.compiled.evaluate_outputs(LOADING_PERIOD, x_end, model.inputs(v=0.0, x=0.0, preload=0.0))
     ys = np.vstack([ys, np.asarray(last, float)[None, :]])
     if not np.all(np.isfinite(ys)):
-        raise ComputationError(f"static test of '{model.name}': the run diverged (non-finite outputs at "
-                               f"{dt:.3g} s steps)")
+        raise with_likely_cause(ComputationError(f"static test of '{model.name}': the run diverged (non-finite "
+                                                 f"outputs at {dt:.3g} s steps)"), model, [0.0])
     t = every * dt * np.arange(samples)
     d = X1 * (1 - np.cos(2 * np.pi * LOADING_FREQUENCY * t))
     out = {name: ys[:, j] for j, name in enumerate(model.output_names)}
