@@ -110,6 +110,8 @@ def sweep_report(run, out: OutputFolder, *, mount_spec) -> Path:
         "amplitudes": _values(res.amp_m, "mm") + " (half the peak-to-peak)", "preloads": _values(res.preload_n, "N"),
         "cases": res.K.size, "computed in": f"{run.wall_s:.2f} s",
         **({"settling": f"{res.info['settle_time_s']:.3g} s per case"} if "settle_time_s" in res.info else {})})
+    for line in getattr(res, "notes", ()):  # physical-plausibility notes (hdm_mj.mount.plausibility)
+        rep.add_text(f"Warning: {line}", note=True)
     rep.section("Figures")
     captions = {"polar": "Dynamic stiffness |K*| and loss angle against frequency, one curve per amplitude and "
                          "preload, the model's linearisation as a line (the paper's Fig. 18)",

@@ -64,3 +64,14 @@ def test_a_piston_area_in_m2_is_named_as_the_likely_cause_of_the_divergence(tmp_
     assert code == 3
     assert "diverged" in err and "likely cause: " in err and "piston area 2.35e+09 mm^2 is far above" in err.split(
         "likely cause: ")[1]
+
+
+def test_the_sweep_report_carries_the_plausibility_note(tmp_path, capsys):
+    """The note printed on stderr is also in report.html, once."""
+    path = tmp_path / "soft.toml"
+    path.write_text(open(LUMPED, encoding="utf-8").read().replace('stiffness = "250 N/mm"', "stiffness = 250"))
+    out = tmp_path / "out"
+    assert main(["sweep", str(path), "--freq", "5,10", "--amp", "0.1", "--method", "linear", "--out", str(out),
+                 "--report"]) == 0
+    html = (out / "report.html").read_text(encoding="utf-8")
+    assert html.count("rubber rate 0.25 N/mm is far below the usual range") == 1
