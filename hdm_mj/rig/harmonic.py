@@ -160,6 +160,10 @@ def sweep(model: MountModel, freq_hz, amp_m, preload_n, *, method: str = "time",
         p_min = np.empty(F.size)
         for p in np.unique(P):
             m = P == p
+            try:  # an unstable linearisation has a frequency response but no steady state to measure
+                operating_point(model, float(p))[1].settle_time_constants()
+            except ParameterError as exc:
+                raise with_likely_cause(exc, model, P) from None
             K[m] = model.linear_complex_stiffness(F[m], float(p))
             p_min[m] = _linear_lowest_pressure(model, F[m], A[m], float(p))
         notes = _notes(model, P, p_min, F, A, "estimated by the linearisation")

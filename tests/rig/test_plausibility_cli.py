@@ -75,3 +75,17 @@ def test_the_sweep_report_carries_the_plausibility_note(tmp_path, capsys):
                  "--report"]) == 0
     html = (out / "report.html").read_text(encoding="utf-8")
     assert html.count("rubber rate 0.25 N/mm is far below the usual range") == 1
+
+
+def test_the_linear_method_refuses_an_unstable_linearisation_naming_the_likely_cause(tmp_path, capsys):
+    """Table 2 in the paper's printed N/mm^5 linearises with a pole in the right half-plane: the time
+    method refused it, and the linear method now does too (exit 2), naming the upper chamber's
+    stiffness as the likely cause; on a59f36f `--method linear` printed its frequency response as K*
+    (loss angles to 176 deg, exit 0). The reference is the time method's own refusal."""
+    path = tmp_path / "table2_nmm5.toml"
+    path.write_text(open(BUNDLED, encoding="utf-8").read().replace('unit = "Pa/mm^3" }', 'unit = "N/mm^5" }'))
+    for method in ("time", "linear"):
+        assert main(["sweep", str(path), "--freq", "10", "--amp", "0.1", "--method", method, "--no-progress"]) == 2
+        err = capsys.readouterr().err
+        assert "unstable or undamped poles" in err
+        assert "upper chamber volumetric stiffness" in err.split("likely cause: ")[1]
