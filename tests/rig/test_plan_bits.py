@@ -110,8 +110,10 @@ def test_each_case_of_a_wide_batch_has_the_frozen_plan_up_to_its_rounding(reques
     alone = [plan_frozen.plan_cases(system, x_eq, F[i:i + 1], A[i:i + 1], rtol=rtol, observers=observers)
              for i in range(F.size)]
     want = {k: np.concatenate([a[k] for a in alone]) for k in plan_frozen.FIELDS}
-    for k in ("min_windows", "max_windows", "decay"):
+    for k in ("min_windows", "max_windows"):
         np.testing.assert_array_equal(got[k], want[k], err_msg=k)
+    # decay is exp(-1/(f tau)): numba's exp and numpy's differ by an ulp on some CPUs (AMD EPYC, 24 Dec 2026)
+    np.testing.assert_allclose(got["decay"], want["decay"], rtol=BOUNDS["decay"], atol=0)
     other = got["steps_per_period"] != want["steps_per_period"]
     assert np.unique(F[other]).size == paths
     same = ~other
@@ -271,8 +273,9 @@ def test_plan_steps_options_keep_the_frozen_plan(wang):
     want = [dict(zip(STEP_FIELDS, plan_frozen.plan_steps(f[i:i + 1], system, rtol=1e-6, min_steps_per_period=64,
                                                          min_windows=3))) for i in range(f.size)]
     want = {k: np.concatenate([w[k] for w in want]) for k in STEP_FIELDS}
-    for k in ("min_windows", "max_windows", "decay"):
+    for k in ("min_windows", "max_windows"):
         np.testing.assert_array_equal(getattr(got, k), want[k], err_msg=k)
+    np.testing.assert_allclose(got.decay, want["decay"], rtol=BOUNDS["decay"], atol=0)  # an ulp apart: see above
     same = got.steps_per_period == want["steps_per_period"]
     assert np.count_nonzero(~same) == 2
     np.testing.assert_array_equal(got.dt[same], want["dt"][same])
