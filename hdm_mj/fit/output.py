@@ -86,8 +86,7 @@ def _findings(res) -> list[str]:
     q = res.quality
     if q is not None and not q.passed:
         lines.append("FIT FAILED its quality gate (the values above describe no fit of these data):")
-        lines += [f"  - {p}" for p in q.problems(starts=res.starts_tried, method=res.method,
-                                                  global_search=bool(res.extras.get("global_search")))]
+        lines += [f"  - {p}" for p in q.problems()]
     if not res.converged:
         lines.append(f"WARNING: the optimiser stopped without converging: {res.message}")
     for c in res.stats.combinations:

@@ -49,6 +49,10 @@ class FitQuality:
     noise: float | None  # the assumed relative noise, or None where the data gave standard deviations
     at_lower: tuple[str, ...]
     at_upper: tuple[str, ...]
+    # what the fit tried, so that problems() suggests only what it has not
+    starts: int = 1
+    global_search: bool = False
+    method: str = "time"
 
     @property
     def residual_ok(self) -> bool:
@@ -70,9 +74,13 @@ class FitQuality:
         return (f"residual chi^2 {self.chi2:.4g} over {self.dof} degrees of freedom with {sigma}; limit "
                 f"{self.threshold:.4g} ({100 * GATE_PROBABILITY:g} % quantile): {verdict}")
 
-    def problems(self, *, starts: int = 1, global_search: bool = False, method: str = "time") -> list[str]:
+    def problems(self, *, starts: int | None = None, global_search: bool | None = None,
+                 method: str | None = None) -> list[str]:
         """Why the fit is not trusted (empty when it passed), each with what to try (``starts``,
-        ``global_search`` and ``method``: what the fit already tried)."""
+        ``global_search`` and ``method``: what the fit already tried; by default what it recorded)."""
+        starts = self.starts if starts is None else starts
+        global_search = self.global_search if global_search is None else global_search
+        method = self.method if method is None else method
         out = []
         if not self.residual_ok:
             rms = (f"rms residual {math.sqrt(self.chi2 / max(self.dof, 1)):.3g} standard deviations"
@@ -96,9 +104,11 @@ class FitQuality:
         return out
 
 
-def fit_quality(residual, dof: int, params, z, lo, hi, *, noise: float | None) -> FitQuality:
+def fit_quality(residual, dof: int, params, z, lo, hi, *, noise: float | None, starts: int = 1,
+                global_search: bool = False, method: str = "time") -> FitQuality:
     """The gate's findings for residual ``residual`` (in units of sd where ``noise`` is None, else
-    relative errors), optimum ``z`` and bounds ``lo``, ``hi`` in the optimiser's variables."""
+    relative errors), optimum ``z`` and bounds ``lo``, ``hi`` in the optimiser's variables;
+    ``starts``, ``global_search``, ``method``: what the fit tried."""
     from scipy import stats
 
     r = np.asarray(residual, float)
@@ -108,4 +118,4 @@ def fit_quality(residual, dof: int, params, z, lo, hi, *, noise: float | None) -
     z = np.asarray(z)
     lower = tuple(p.key for p, zj, l, t in zip(params, z, lo, tol) if zj - l <= t)
     upper = tuple(p.key for p, zj, h, t in zip(params, z, hi, tol) if h - zj <= t and p.key not in lower)
-    return FitQuality(chi2, dof, threshold, noise, lower, upper)
+    return FitQuality(chi2, dof, threshold, noise, lower, upper, int(starts), bool(global_search), str(method))

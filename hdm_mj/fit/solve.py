@@ -351,7 +351,8 @@ def fit_mount(measured: MeasuredStiffness, start, free, *, bounds=None, method: 
         if not math.isfinite(st.z_half_width[j]):
             ci_lo[j], ci_hi[j] = (0.0, math.inf) if p.log else (-math.inf, math.inf)
     fitted_doc = ev.document(values)
-    quality = fit_quality(r, dof, params, z, lo, hi, noise=gate_noise)
+    quality = fit_quality(r, dof, params, z, lo, hi, noise=gate_noise, starts=tried, global_search=global_search,
+                          method=method)
     return FitResult(measured, params, values, ci_lo, ci_hi, st, ev.model(values), fitted_doc, text, label, method,
                      K, r, float(best.cost), bool(best.status > 0), str(best.message), ev.n_evaluations,
                      time.perf_counter() - t0, tried,

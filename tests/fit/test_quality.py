@@ -160,3 +160,17 @@ def test_the_cli_refuses_an_empty_key_in_free(tmp_path, capsys, noisy):
     rc = main(["fit", str(data), "--mount", LUMPED, "--free", "track.resistance,,track.inertance", "--method",
                "linear", "--out", str(tmp_path / "o")])
     assert rc == 2 and "is empty" in capsys.readouterr().err
+
+
+def test_the_quality_findings_remember_what_the_fit_tried():
+    """``res.quality.problems()`` as the README calls it (no arguments) names the starts the fit
+    tried and leaves out the advice it already followed (it said 'best of 1 start' after 8)."""
+    from hdm_mj.fit.quality import fit_quality
+
+    params = free_parameters(read_start(LUMPED)[0], ["track.resistance"])
+    far = np.full(100, 1.0)
+    q = fit_quality(far, 99, params, np.array([0.0]), np.array([-1.0]), np.array([1.0]), noise=0.02, starts=16,
+                    global_search=True)
+    text = q.problems()[0]
+    assert "best of 16 starts and --global" in text and "--starts 16" not in text and "try wider --bounds" in text
+    assert "best of 2 starts" in q.problems(starts=2, global_search=False)[0]
