@@ -16,7 +16,7 @@ import numpy as np
 
 from ..units import accepts_quantities
 
-__all__ = ["MountForce", "ForcedResponse", "transmitted_forces", "summarize_force", "forced_response",
+__all__ = ["MountForce", "ForcedResponse", "transmitted_forces", "summarize_force", "strongest_line", "forced_response",
            "rubber_equivalent", "RUBBER_LOSS_ANGLE_DEG"]
 
 RUBBER_LOSS_ANGLE_DEG = 5.0  # the damping given to rubber stand-ins, at 15 Hz
@@ -33,6 +33,7 @@ class MountForce:
     peak_total: float
     freq_hz: np.ndarray  # spectrum abscissa
     spectrum: np.ndarray  # amplitude spectrum of the total (magnitude of the vector) per frequency
+    line_hz: float = math.nan  # the strongest line's frequency, located between the bins (strongest_line)
 
 
 @dataclass
@@ -57,6 +58,27 @@ def transmitted_forces(scene, result) -> dict[str, np.ndarray]:
     return result.site_forces
 
 
+def strongest_line(t, F) -> float:
+    """Frequency (Hz) of the strongest spectral line of ``F`` (records x components, mean removed),
+    located between the bins: the Hann-windowed spectrum's peak bin and its neighbours fitted by a
+    parabola in log magnitude (for a Hann window that puts a single tone within ~2 % of a bin).
+    The plain bin is 1/window apart: a 0.25 s window reads a 30 Hz idle order as 28 or 32 Hz."""
+    F = np.asarray(F, float).reshape(len(t), -1)
+    n = len(t)
+    if n < 4:
+        return math.nan
+    w = np.hanning(n)
+    mag = np.linalg.norm(np.abs(np.fft.rfft((F - F.mean(axis=0)) * w[:, None], axis=0)), axis=1)
+    k = int(np.argmax(mag[1:])) + 1
+    df = 1.0 / (n * float(t[1] - t[0]))
+    if k + 1 >= mag.size or min(mag[k - 1], mag[k + 1]) <= 0.0:
+        return k * df
+    a, b, c = np.log(mag[k - 1:k + 2])
+    curvature = a - 2.0 * b + c
+    shift = 0.5 * (a - c) / curvature if curvature < 0 else 0.0
+    return (k + float(np.clip(shift, -0.5, 0.5))) * df
+
+
 def summarize_force(t, F) -> MountForce:
     """RMS, peak and amplitude spectrum of a force history ``F`` (N, records x 3) about its mean."""
     Fd = F - F.mean(axis=0)
@@ -64,7 +86,8 @@ def summarize_force(t, F) -> MountForce:
     dt = t[1] - t[0]
     spec = np.abs(np.fft.rfft(Fd, axis=0)) * 2 / len(t)
     return MountForce(np.sqrt((Fd**2).mean(axis=0)), np.abs(Fd).max(axis=0), float(np.sqrt((total**2).mean())),
-                      float(total.max()), np.fft.rfftfreq(len(t), dt), np.linalg.norm(spec, axis=1))
+                      float(total.max()), np.fft.rfftfreq(len(t), dt), np.linalg.norm(spec, axis=1),
+                      strongest_line(t, Fd))
 
 
 @accepts_quantities(duration="s", settle="s")

@@ -150,9 +150,8 @@ def format_transmitted_forces(table: dict, *, window_s: float, compare: dict | N
     equal static rate)."""
     lines = [f"  force transmitted to the base over the last {window_s:g} s (mean removed):"]
     for site, sm in table.items():
-        k = int(np.argmax(sm.spectrum[1:])) + 1
         lines.append(f"    {site:<12} RMS {sm.rms_total:8.2f} N  peak {sm.peak_total:8.2f} N  "
-                     f"(x {sm.rms[0]:.1f}, y {sm.rms[1]:.1f}, z {sm.rms[2]:.1f} N RMS)  strongest line {sm.freq_hz[k]:.1f} Hz")
+                     f"(x {sm.rms[0]:.1f}, y {sm.rms[1]:.1f}, z {sm.rms[2]:.1f} N RMS)  strongest line {sm.line_hz:.1f} Hz")
     if compare is not None:
         lines.append("  the same system on rubber mounts of equal static rate (HDM / rubber, RMS):")
         for site, sm in table.items():

@@ -201,8 +201,7 @@ def _force_table(run) -> dict[str, list]:
     if run.rubber_forces is not None:
         cols.update({"rubber_RMS_N": [], "HDM_over_rubber": []})
     for site, sm in run.forces.items():
-        k = int(np.argmax(sm.spectrum[1:])) + 1
-        row = [site, sm.rms_total, sm.peak_total, *sm.rms[:3], sm.freq_hz[k]]
+        row = [site, sm.rms_total, sm.peak_total, *sm.rms[:3], sm.line_hz]
         if run.rubber_forces is not None:
             r = run.rubber_forces[site].rms_total
             row += [r, sm.rms_total / r]

@@ -358,3 +358,17 @@ def test_modes_command_prints_six_body_modes_and_the_fluid_modes_apart(capsys):
     assert len(rows_b) == 6
     assert all(float(ln.split()[-1].rstrip("%")) >= 80.0 for ln in rows_b), rows_b
     assert lines[fluid + 1].lstrip().startswith("F1")
+
+
+def test_the_strongest_line_is_located_between_the_bins():
+    """A 30 Hz idle order seen over a 0.25 s window (bins 4 Hz apart) is 30 Hz, not the 28 Hz bin
+    the summary printed; the reference is the tone's own frequency, and a two-tone force keeps the
+    stronger one. Also through summarize_force, which the terminal, report and CSV read."""
+    from hdm_mj.pms.response import strongest_line, summarize_force
+
+    t = np.arange(0.0, 0.25, 2e-4)
+    for f0 in (30.0, 31.3, 47.9):
+        F = np.c_[3.0 * np.sin(2 * np.pi * f0 * t + 0.4), 20.0 * np.cos(2 * np.pi * f0 * t),
+                  1.0 * np.sin(2 * np.pi * 2 * f0 * t)]
+        assert strongest_line(t, F) == pytest.approx(f0, abs=0.1)
+        assert summarize_force(t, F + 600.0).line_hz == pytest.approx(f0, abs=0.1)
