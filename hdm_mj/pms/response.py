@@ -21,6 +21,8 @@ __all__ = ["MountForce", "ForcedResponse", "transmitted_forces", "summarize_forc
 
 RUBBER_LOSS_ANGLE_DEG = 5.0  # the damping given to rubber stand-ins, at 15 Hz
 RUBBER_REFERENCE_HZ = 15.0
+#: a mount whose dynamic force peaks below this (N) is at rest: it has no strongest line
+AT_REST_FORCE_N = 1e-3
 
 
 @dataclass
@@ -33,7 +35,12 @@ class MountForce:
     peak_total: float
     freq_hz: np.ndarray  # spectrum abscissa
     spectrum: np.ndarray  # amplitude spectrum of the total (magnitude of the vector) per frequency
-    line_hz: float = math.nan  # the strongest line's frequency, located between the bins (strongest_line)
+    line_hz: float = math.nan  # the strongest line's frequency (strongest_line); NaN: at rest
+
+    @property
+    def at_rest(self) -> bool:
+        """No dynamic force to speak of (peak below :data:`AT_REST_FORCE_N`)."""
+        return not self.peak_total >= AT_REST_FORCE_N
 
 
 @dataclass
@@ -87,7 +94,7 @@ def summarize_force(t, F) -> MountForce:
     spec = np.abs(np.fft.rfft(Fd, axis=0)) * 2 / len(t)
     return MountForce(np.sqrt((Fd**2).mean(axis=0)), np.abs(Fd).max(axis=0), float(np.sqrt((total**2).mean())),
                       float(total.max()), np.fft.rfftfreq(len(t), dt), np.linalg.norm(spec, axis=1),
-                      strongest_line(t, Fd))
+                      strongest_line(t, Fd) if total.max() >= AT_REST_FORCE_N else math.nan)
 
 
 @accepts_quantities(duration="s", settle="s")

@@ -211,4 +211,37 @@ def format_study(result, *, variables: list[tuple[str, str]], quantities: list[t
                          + (f"   ({rates})" if rates else ""))
         if check.get("tra_angle_deg") is not None:
             lines.append(f"    TRA {check['tra_angle_deg']:.1f} deg from the roll mode")
+        lines += check_disagreement(check, quantities, result.best_values, getattr(study, "hdm_rate", None))
     return "\n".join(lines)
+
+
+#: MuJoCo's check and the rigid model disagree when the worst decoupling differs by more (points)
+CHECK_DECOUPLING_POINTS = 5.0
+#: ... or the TRA angle by more (deg)
+CHECK_TRA_DEG = 3.0
+
+
+def check_disagreement(check: dict, quantities: list[tuple[str, str]], best_values, hdm_rate) -> list[str]:
+    """A note where MuJoCo's check of the best design contradicts what the rigid model promised
+    (the worst mode's decoupling, the TRA angle): the rigid model takes each HDM at one rate
+    (``hdm_rate``), MuJoCo at its |K*| at each mode's own frequency, so a mode far from that
+    frequency sees another HDM; without the note the summary shows both numbers as if they agreed."""
+    names = [c for c, _ in quantities]
+    rate = ("its static rate" if hdm_rate is None
+            else f"its |K*| at {hdm_rate[0]:g} Hz, {in_unit(hdm_rate[1], 'mm'):g} mm (hdm_rate)")
+    out = []
+    if check.get("modes") and "decoupling_min_pct" in names:
+        rigid = in_unit(float(best_values[names.index("decoupling_min_pct")]), "%")
+        k, worst = min(enumerate(check["modes"], 1), key=lambda m: m[1]["decoupling_pct"])
+        if math.isfinite(rigid) and abs(worst["decoupling_pct"] - rigid) > CHECK_DECOUPLING_POINTS:
+            out.append(f"  NOTE: MuJoCo's check gives a worst decoupling of {worst['decoupling_pct']:.1f} % (mode {k}, "
+                       f"{worst['freq_Hz']:.2f} Hz) where the rigid model promised {rigid:.1f} %: the rigid model takes "
+                       f"each HDM at {rate}, MuJoCo at its |K*| at each mode's frequency; judge the design by the check, "
+                       f"or set hdm_rate near the mode that differs")
+    tra = check.get("tra_angle_deg")
+    if tra is not None and "tra_angle_deg" in names:
+        rigid = in_unit(float(best_values[names.index("tra_angle_deg")]), "deg")
+        if math.isfinite(rigid) and abs(tra - rigid) > CHECK_TRA_DEG:
+            out.append(f"  NOTE: MuJoCo's check puts the TRA {tra:.1f} deg from the roll mode where the rigid model "
+                       f"promised {rigid:.1f} deg (HDMs at {rate} there)")
+    return out

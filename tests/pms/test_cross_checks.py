@@ -372,3 +372,18 @@ def test_the_strongest_line_is_located_between_the_bins():
                   1.0 * np.sin(2 * np.pi * 2 * f0 * t)]
         assert strongest_line(t, F) == pytest.approx(f0, abs=0.1)
         assert summarize_force(t, F + 600.0).line_hz == pytest.approx(f0, abs=0.1)
+
+
+def test_a_mount_at_rest_has_no_strongest_line_and_no_ratio():
+    """A run without excitation printed 'strongest line 20.0 Hz' (the argmax of round-off) and an
+    HDM/rubber 'ratio 0.383' of two zero forces; now both say the mount is at rest."""
+    from hdm_mj.pms.response import summarize_force
+    from hdm_mj.record.summary import format_transmitted_forces
+
+    t = np.arange(0.0, 0.1, 1e-3)
+    quiet = summarize_force(t, np.c_[1e-9 * np.sin(2 * np.pi * 20 * t), np.zeros_like(t), 800.0 + 0 * t])
+    loud = summarize_force(t, np.c_[5.0 * np.sin(2 * np.pi * 20 * t), np.zeros_like(t), 800.0 + 0 * t])
+    assert quiet.at_rest and math.isnan(quiet.line_hz) and not loud.at_rest
+    text = format_transmitted_forces({"a": quiet, "b": loud}, window_s=0.1, compare={"a": quiet, "b": loud})
+    assert "strongest line none (at rest)" in text and "20.0 Hz" in text and "ratio      - (at rest)" in text
+    assert "ratio  1.000" in text

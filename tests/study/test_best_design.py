@@ -74,3 +74,22 @@ def test_best_design_scene_simulates_from_another_folder(small_study, tmp_path, 
                  "--no-rerun"]) == 0
     assert (tmp_path / "sim" / "mounts.csv").is_file()
     assert "Traceback" not in capsys.readouterr().err
+
+
+def test_a_check_that_contradicts_the_rigid_model_is_said():
+    """The bundled study's best design promised 92.2 % worst decoupling (rigid model, HDM at its
+    17.4 Hz rate) where MuJoCo's check found 78.9 % at 7.45 Hz, and the summary printed both
+    without a word; now a note names the mode and why. Agreement within the thresholds: no note."""
+    import math
+
+    from hdm_mj.record.study_results import check_disagreement
+
+    quantities = [("decoupling_min_pct", "%"), ("tra_angle_deg", "deg")]
+    check = {"tra_angle_deg": 5.7, "modes": [{"freq_Hz": 6.52, "decoupling_pct": 96.8},
+                                             {"freq_Hz": 7.45, "decoupling_pct": 78.9}]}
+    notes = check_disagreement(check, quantities, [0.9217, math.radians(4.98)], (17.4, 1e-4))
+    assert len(notes) == 1 and "78.9 % (mode 2, 7.45 Hz)" in notes[0] and "92.2 %" in notes[0]
+    assert "17.4 Hz, 0.1 mm" in notes[0]
+    assert check_disagreement(check, quantities, [0.80, math.radians(5.0)], None) == []
+    tra = check_disagreement(check, quantities, [0.80, math.radians(12.0)], None)
+    assert len(tra) == 1 and "TRA 5.7 deg" in tra[0] and "12.0 deg" in tra[0] and "static rate" in tra[0]
