@@ -125,6 +125,6 @@ def comparison_line(measured: MeasuredStiffness, cmp: dict) -> str:
         line += (f", {len(measured) - n} outside the computed frequencies of their amplitude and preload (not "
                  f"compared)")
     if n:
-        line += (f": |K*| error up to {np.abs(cmp[column_name('K_abs_error', '%')]).max():.1f} %, loss angle up to "
-                 f"{np.abs(cmp['loss_angle_difference_deg']).max():.1f} deg")
+        line += (f"; the {n} compared: |K*| error up to {np.abs(cmp[column_name('K_abs_error', '%')]).max():.1f} %, "
+                 f"loss angle up to {np.abs(cmp['loss_angle_difference_deg']).max():.1f} deg")
     return line

@@ -143,6 +143,8 @@ def test_measured_points_between_computed_frequencies_are_compared_on_the_interp
     line = comparison_line(m, cmp)
     assert "2 at computed cases, 38 interpolated" in line and "cubic spline in log frequency" in line
     assert "4 outside the computed frequencies" in line and "lines 4-9, 12-43" in line
+    # the largest differences are those of the compared points, said as such (they read as the others')
+    assert "(not compared); the 40 compared: |K*| error up to" in line
 
 
 LAB = ("Frequency [Hz];Displacement p-p (mm);Preload [kN];Kdyn;Phase [rad];Temp\n"
