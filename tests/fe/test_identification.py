@@ -17,9 +17,6 @@
   finest meshes (issue 14 asks 1 %; 0.20 % and 0.003 % are achieved).
 """
 
-import contextlib
-import csv
-import io
 import re
 import tomllib
 
@@ -28,24 +25,11 @@ import pytest
 
 from hdm_mj.units import from_unit
 
-from .helpers import needs_fe
+from .helpers import needs_fe, read_csv as _csv, run_cli as _cli, static_deviation_from_fe
 
 pytestmark = needs_fe
 
 
-def _csv(path):
-    with open(path) as fh:
-        rows = list(csv.reader(fh))
-    return {name: np.array([float(r[i]) for r in rows[1:]]) for i, name in enumerate(rows[0])}
-
-
-def _cli(*argv):
-    from hdm_mj.cli.main import main
-
-    out, err = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        rc = main(list(argv))
-    return rc, out.getvalue(), err.getvalue()
 
 
 @pytest.fixture(scope="module")
@@ -75,15 +59,7 @@ def test_cli_reports_each_analysis_and_writes_its_files(run):
 
 def test_identified_file_through_hdm_mj_static_reproduces_the_fe_mount_curve(run, tmp_path):
     out = run[0]
-    fe = _csv(out / "mount_static.csv")
-    stroke = fe["deflection_mm"][-1]
-    rc, _, err = _cli("static", str(out / "mount.toml"), "--amp", f"{stroke / 2:g}", "--out", str(tmp_path))
-    assert rc == 0, err
-    rig = _csv(tmp_path / "static.csv")
-    loading = rig["t_s"] <= rig["t_s"][-1] / 2
-    x, f = fe["deflection_mm"][1:], fe["force_N"][1:]
-    f_rig = np.interp(x, rig["deflection_mm"][loading], rig["force_N"][loading])
-    assert np.max(np.abs(f_rig / f - 1)) < 0.005
+    assert static_deviation_from_fe(out, tmp_path) < 0.005
     assert _csv(out / "rig_check.csv")["deviation_pct"].max() < 0.5  # the pipeline's own check agrees
 
 

@@ -14,16 +14,13 @@ coarsest mesh that carries the behaviour (66 quads, a few seconds of FE).
   fluid at rest.
 """
 
-import contextlib
-import csv
-import io
 import re
 import tomllib
 
 import numpy as np
 import pytest
 
-from .helpers import needs_fe
+from .helpers import needs_fe, read_csv as _csv, run_cli as _cli, static_deviation_from_fe
 
 pytestmark = needs_fe
 
@@ -68,19 +65,6 @@ kinematic_viscosity = "3.5 mm^2/s"
 '''
 
 
-def _cli(*argv):
-    from hdm_mj.cli.main import main
-
-    out, err = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        rc = main(list(argv))
-    return rc, out.getvalue(), err.getvalue()
-
-
-def _csv(path):
-    with open(path) as fh:
-        rows = list(csv.reader(fh))
-    return {name: np.array([float(r[i]) for r in rows[1:]]) for i, name in enumerate(rows[0])}
 
 
 @pytest.fixture(scope="module")
@@ -114,13 +98,5 @@ def test_a_chamber_touching_nothing_gives_a_file_without_contact_stage(run):
 
 def test_identified_file_through_hdm_mj_static_reproduces_the_fe_mount_curve(run, tmp_path):
     out = run[0]
-    fe = _csv(out / "mount_static.csv")
-    stroke = fe["deflection_mm"][-1]
-    assert stroke == pytest.approx(4.0)
-    rc, _, err = _cli("static", str(out / "mount.toml"), "--amp", f"{stroke / 2:g}", "--out", str(tmp_path))
-    assert rc == 0, err
-    rig = _csv(tmp_path / "static.csv")
-    loading = rig["t_s"] <= rig["t_s"][-1] / 2
-    x, f = fe["deflection_mm"][1:], fe["force_N"][1:]
-    f_rig = np.interp(x, rig["deflection_mm"][loading], rig["force_N"][loading])
-    assert np.max(np.abs(f_rig / f - 1)) < 0.005
+    assert _csv(out / "mount_static.csv")["deflection_mm"][-1] == pytest.approx(4.0)
+    assert static_deviation_from_fe(out, tmp_path) < 0.005
