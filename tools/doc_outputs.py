@@ -1,4 +1,4 @@
-"""Keep every output printed in README.md and docs/*.md what the code prints now.
+"""Keep every output printed in README.md and the site's pages (docs/**/*.md) what the code prints now.
 
     .venv/bin/python tools/doc_outputs.py --check      # rerun every marked example, list differences (exit 1)
     .venv/bin/python tools/doc_outputs.py --update     # rerun them and rewrite the stale printed blocks
@@ -61,8 +61,8 @@ needing another says so in its ``rtol:`` option (none does).
 
 What is not checked
 -------------------
-Timings and every benchmark figure (the ``bench/`` scripts' results in README.md's "Benchmarks"
-and in docs/performance.md) are measurements of one machine on one day: they are labelled with
+Timings and every benchmark figure (the ``bench/`` scripts' results in docs/benchmarks.md and
+in docs/performance.md) are measurements of one machine on one day: they are labelled with
 the machine, date and load where they are printed (a ``measured:`` marker on a block of them, a
 ``<!-- measured: ... -->`` comment over a section of them), and this tool never reruns or compares
 them (a timing inside a checked output is a ``mask``). Numbers quoted in running prose are not
@@ -72,7 +72,7 @@ Cost
 ----
 The check reruns every marked command once per run (a command marked twice runs once), up to four
 at a time. Measured on 24 Dec 2026 on the shared 2-core development machine, warm kernel cache:
-README.md's six examples take 32 s of CPU in all, 64-83 s wall with other work running (load
+the six examples (now on the site's pages) take 32 s of CPU in all, 64-83 s wall with other work running (load
 4-5.5); alone at load 1.3, ``modes`` took 4.7 s and the example ``fit`` 7.4 s wall, and the
 Python blocks are the rest (two sweeps of the rig's example, two fits of the fit example).
 Expensive jobs (a study, an FE identification) get no printed block of their full run: where one
@@ -103,8 +103,9 @@ ROOT = Path(__file__).resolve().parents[1]
 
 #: relative tolerance of every number in a checked output (plus one unit of its last printed digit)
 RTOL = 1e-3
-#: the documents scanned: README.md and docs/*.md
-DOC_GLOBS = ("README.md", "docs/*.md")
+#: the documents scanned: README.md and every page of the documentation site (mkdocs.yml's
+#: docs_dir, docs/, and its subfolders: the how-to pages live in docs/howto/)
+DOC_GLOBS = ("README.md", "docs/**/*.md")
 #: seconds one example may run before it is reported as a failure
 COMMAND_TIMEOUT = 600
 
@@ -195,9 +196,10 @@ def parse_document(path: Path) -> list[Block]:
 
 
 def documents(root: Path = ROOT) -> list[Path]:
+    """README.md and every markdown page of the site, each once, in a stable order."""
     paths: list[Path] = []
     for pattern in DOC_GLOBS:
-        paths.extend(sorted(root.glob(pattern)))
+        paths.extend(p for p in sorted(root.glob(pattern)) if p.is_file() and p not in paths)
     return paths
 
 
