@@ -1,4 +1,5 @@
-"""Every output README.md and docs/*.md print is what the code prints now (tools/doc_outputs.py).
+"""Every output README.md and the site's pages (docs/**/*.md) print is what the code prints now
+(tools/doc_outputs.py).
 
 The reference of each printed block is independent of the doc: the block's own command (or Python
 block) is run as a user would, in a separate process in a new folder, on this checkout, and its
@@ -43,6 +44,15 @@ def test_every_printed_block_and_python_example_is_marked():
     commands = {b.command for b in BLOCKS if b.kind == "output"}
     assert "hdm-mj modes scenes/powertrain_idle.xml" in commands
     assert any(c.startswith("hdm-mj fit ") for c in commands)
+
+
+def test_every_page_of_the_site_is_scanned():
+    """README.md and every markdown page under docs/, subfolders included (the how-to pages are in
+    docs/howto/), are scanned, each once; the reference is the file tree itself. On aa0c6be the tool
+    read docs/*.md only, so the examples moved to docs/howto/ would have gone unchecked."""
+    pages = [ROOT / "README.md"] + sorted((ROOT / "docs").rglob("*.md"))
+    assert sorted(doc_outputs.documents()) == sorted(pages)
+    assert any(b.doc.parent.name == "howto" and b.kind == "output" for b in BLOCKS)
 
 
 @pytest.fixture(scope="module")
