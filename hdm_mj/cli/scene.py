@@ -41,7 +41,7 @@ def crank_axis(text: str, option: str) -> tuple[float, float, float]:
 
 def register(sub) -> None:
     m = add_command(sub, "simulate", help="run a MuJoCo scene and write per-mount time histories")
-    m.add_argument("scene", help="MJCF scene file (e.g. scenes/powertrain_idle.xml)")
+    m.add_argument("scene", help="MJCF scene file, or a bundled scene's name (e.g. powertrain_idle)")
     m.add_argument("--duration", type=typed(finite_float, "--duration", unit="s", minimum=0.0, maximum=MAX_DURATION_S),
                    required=True, help=f"simulated time in s, or with a unit (500ms, 2min) (at most {MAX_DURATION_S:g} s)")
     m.add_argument("--out", help="folder for mounts.csv and run.rrd")
@@ -62,7 +62,7 @@ def register(sub) -> None:
     m.set_defaults(func=run_simulate)
 
     mo = add_command(sub, "modes", help="modes, energy distribution, decoupling and TRA of a scene")
-    mo.add_argument("scene", help="MJCF scene file")
+    mo.add_argument("scene", help="MJCF scene file, or a bundled scene's name")
     mo.add_argument("--amp", type=typed(finite_float, "--amp", unit="mm", minimum=0.0), default=0.1,
                     help="HDM amplitude for method (a) in mm, or with a unit (100um) (default 0.1)")
     mo.add_argument("--idle-freq", type=typed(finite_float, "--idle-freq", unit="Hz", minimum=0.0),
@@ -77,7 +77,7 @@ def register(sub) -> None:
     mo.set_defaults(func=run_modes)
 
     eq = add_command(sub, "equilibrium", help="solve a scene's static equilibrium and store it in the file")
-    eq.add_argument("scene", help="MJCF scene file")
+    eq.add_argument("scene", help="MJCF scene file, or a bundled scene's name")
     where = eq.add_mutually_exclusive_group()
     where.add_argument("--write", action="store_true",
                        help="store it in the scene file (keyframes, HDM preloads, drive holds): MuJoCo's own tools "
@@ -86,7 +86,7 @@ def register(sub) -> None:
     eq.set_defaults(func=run_equilibrium)
 
     v = add_command(sub, "view", help="MuJoCo's interactive viewer on a scene, mounts live, forces drawn")
-    v.add_argument("scene", help="MJCF scene file")
+    v.add_argument("scene", help="MJCF scene file, or a bundled scene's name")
     v.add_argument("--excitation", help="a load case of the scene (a keyframe name, e.g. idle)")
     v.set_defaults(func=run_view)
 

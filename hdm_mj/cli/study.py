@@ -15,7 +15,7 @@ SCHEDULER_HELP = ("where evaluations run: 'local' (default: a dask LocalCluster 
 
 def register(sub) -> None:
     s = add_command(sub, "study", help="design of experiments, optimisation and robustness of a mount layout")
-    s.add_argument("study", help="study description (TOML; see scenes/studies/decouple_6dof.toml)")
+    s.add_argument("study", help="study description (TOML), or a bundled study's name (e.g. decouple_6dof)")
     s.add_argument("--out", required=True, help="folder for results.csv, the best design's scene, figures")
     s.add_argument("--scheduler", default="local", metavar="ADDRESS", help=SCHEDULER_HELP)
     s.add_argument("--workers", type=typed(positive_int, "--workers"), default=None,

@@ -22,6 +22,7 @@ import mujoco
 import numpy as np
 
 from ..errors import ParameterError
+from ..resources import scene_path
 from . import equilibrium as E
 from . import simulation as S
 from .bindings import Bindings, DriveBinding, ForceBinding, MountBinding, PluginBinding, RubberBinding, bind, \
@@ -57,7 +58,7 @@ class Scene:
     """A compiled scene at its static equilibrium (see the module text)."""
 
     def __init__(self, path, *, eval_path: str = "fast", excitation: str | None = None, spec: mujoco.MjSpec | None = None):
-        self.path = Path(path)
+        self.path = Path(path) if spec is not None else scene_path(path, error=SceneError)
         self.eval_path = eval_path
         self.spec = spec if spec is not None else scene_spec(self.path, eval_path=eval_path)
         for inst in hdm_instances(self.spec):

@@ -28,6 +28,7 @@ from pathlib import Path
 import mujoco
 
 from ..errors import ParameterError
+from ..resources import scene_path
 from . import plugin as P
 from .instances import ATTRIBUTES, PLUGIN_NAMES
 
@@ -128,7 +129,7 @@ def scene_spec(path, *, eval_path: str = "fast") -> mujoco.MjSpec:
     if eval_path not in ("fast", "python"):
         raise SceneError(f"evaluation path {eval_path!r} is not 'fast' or 'python'")
     P.register()
-    path = Path(path)
+    path = scene_path(path, error=SceneError)
     text = _check_file(path)
     where = _old_form(path, text, {path.resolve()})
     if where:

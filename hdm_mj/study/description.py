@@ -19,6 +19,7 @@ import numpy as np
 
 from ..errors import ParameterError
 from ..mount.reader import read_toml_file, suggest
+from ..resources import study_path
 from ..units import to_si
 from .quantities import QUANTITY_HELP, check_quantity
 
@@ -450,8 +451,8 @@ def parse_study(data: dict, *, path: Path, digest: str = "") -> Study:
 
 
 def load_study(path) -> Study:
-    """Read and check a study file (see the module docstring)."""
-    path = Path(path)
+    """Read and check a study file, or a bundled study by name (see the module docstring)."""
+    path = study_path(path)
     data = read_toml_file(path)  # as the mount files are read: a byte-order mark accepted, not-UTF-8 named
     try:
         raw = path.read_bytes()

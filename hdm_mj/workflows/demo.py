@@ -1,8 +1,8 @@
 """The README's main job: the bundled default mount through the whole virtual rig, then the 6-DOF
 powertrain idle scene in MuJoCo with its rerun recording.
 
-The demo reads its scene from the source tree (``scenes/``): the package is installed editable, as
-the README says.
+The scene is the bundled ``powertrain_idle`` (:mod:`hdm_mj.resources`): the same from a source
+checkout and from an installed wheel, whatever the working folder.
 """
 
 from __future__ import annotations
@@ -22,7 +22,7 @@ from ..units import from_unit, in_unit
 __all__ = ["run_demo", "DemoResult", "DEFAULT_MOUNT", "DEFAULT_SCENE", "DYNAMIC_TEST_FREQUENCIES", "STAGES"]
 
 DEFAULT_MOUNT = "wang2005"
-DEFAULT_SCENE = Path(__file__).resolve().parents[2] / "scenes" / "powertrain_idle.xml"
+DEFAULT_SCENE = "powertrain_idle"  # a bundled scene's name (or a path): hdm_mj.resources.scene_path
 SCENE_SECONDS = 2.0
 DYNAMIC_TEST_FREQUENCIES = (7.0, 10.0, 16.0, 50.0)  # Hz, 1 mm at 800 N: the paper's Figs. 15-17
 SWEEP_AMPLITUDES_MM = (0.1, 0.5, 1.0)
@@ -91,12 +91,13 @@ class DemoResult:
                 f"    worst: {what} {f:.3g} Hz, {a:g} mm: {status}, estimated error {format_error_estimate(err, '.2g')}"]
 
 
-def run_demo(out: OutputFolder, *, mount: str = DEFAULT_MOUNT, scene_path: Path = DEFAULT_SCENE,
+def run_demo(out: OutputFolder, *, mount: str = DEFAULT_MOUNT, scene_path: str | Path = DEFAULT_SCENE,
              log: Callable[[str], None] = lambda _line: None,
              stage: Callable[[str], None] = lambda _name: None) -> DemoResult:
     """Run the demo into ``out``; ``log`` receives progress lines, ``stage`` each stage's name as it starts."""
     from ..mj import load_scene
     from ..mount import load_model
+    from ..resources import scene_path as resolve_scene
     from ..record.figures import histories_figure, loops_figure, save_figure, static_figure
     from ..rig import dynamic_test, static_test
     from ..rig.peaks import sweep_peaks
@@ -104,6 +105,7 @@ def run_demo(out: OutputFolder, *, mount: str = DEFAULT_MOUNT, scene_path: Path 
     from .sweep import run_sweep
 
     t0 = time.perf_counter()
+    scene_file = resolve_scene(scene_path)  # before the rig stages: a wrong scene fails at once
     model = load_model(mount)
     p = model.params
     log(f"hdm-mj demo: mount '{model.name}' ({p.description})")
@@ -137,7 +139,7 @@ def run_demo(out: OutputFolder, *, mount: str = DEFAULT_MOUNT, scene_path: Path 
     peaks = sweep_peaks(model, sweep_run.result)  # located by refinement, not read off the 40-point grid
 
     stage(STAGES[3])
-    scene = load_scene(scene_path, excitation="idle")
-    scene_run = run_scene(scene, SCENE_SECONDS, out=out, scene_name=scene_path.name)
+    scene = load_scene(scene_file, excitation="idle")
+    scene_run = run_scene(scene, SCENE_SECONDS, out=out, scene_name=scene_file.name)
     files += list(scene_run.files.values())
     return DemoResult(model, st, tests, sweep_run, scene_run, files, time.perf_counter() - t0, peaks)
