@@ -28,5 +28,6 @@ def run(args) -> int:
           f"--excitation idle --out run")
     print("  run the copied study:     hdm-mj study scenes/studies/decouple_6dof.toml --out study-out")
     print("  fit the example data:     hdm-mj fit examples/data/fit_measured_lumped.csv "
-          "--mount examples/data/fit_start_lumped.toml --free rubber.stiffness,track.inertance --out fit-out")
+          "--mount examples/data/fit_start_lumped.toml --out fit-out "
+          "--free rubber.stiffness,rubber.damping,upper_chamber.compliance,track.inertance,track.resistance,track.quadratic_resistance")
     return 0
