@@ -18,7 +18,7 @@ from pathlib import Path
 from .errors import OutputError, ParameterError
 
 __all__ = ["resource_root", "bundled_scenes", "bundled_studies", "scene_path", "study_path", "copy_examples",
-           "EXAMPLE_FOLDERS"]
+           "is_installed_resource", "EXAMPLE_FOLDERS"]
 
 #: the folders a user edits, relative to the resource root (and to the copy ``hdm-mj examples`` makes)
 EXAMPLE_FOLDERS = ("scenes", "mjcf", "examples/data")
@@ -77,6 +77,13 @@ def study_path(spec, *, error: type[Exception] = ParameterError) -> Path:
     """The study file ``spec`` names: an existing path as given, else a bundled study's name
     (``decouple_6dof``); otherwise ``error`` naming the bundled studies."""
     return _resolve(spec, "study", _STUDIES, ".toml", bundled_studies(), error)
+
+
+def is_installed_resource(path) -> bool:
+    """Whether ``path`` is one of the installed package's own files (an edit there would change the
+    installation, and be lost on reinstall); a source checkout's ``scenes/`` is the user's to edit."""
+    installed = Path(str(resources.files("hdm_mj"))).resolve() / "_resources"
+    return Path(path).resolve().is_relative_to(installed)
 
 
 def _example_files(root: Path) -> list[Path]:

@@ -4,6 +4,7 @@ into a folder where they still run."""
 
 from __future__ import annotations
 
+import importlib.resources
 import importlib.util
 import os
 import subprocess
@@ -17,7 +18,8 @@ import pytest
 from hdm_mj.cli import main
 from hdm_mj.errors import OutputError, ParameterError
 from hdm_mj.study import load_study
-from hdm_mj.resources import bundled_scenes, bundled_studies, copy_examples, resource_root, scene_path, study_path
+from hdm_mj.resources import (bundled_scenes, bundled_studies, copy_examples, is_installed_resource, resource_root,
+                              scene_path, study_path)
 
 ROOT = Path(__file__).resolve().parents[1]
 #: what a user runs, as the repository holds it: each must be in the wheel below hdm_mj/_resources/
@@ -134,3 +136,18 @@ def test_examples_copy_runs_from_the_copy(tmp_path, monkeypatch):
     assert main(["study", str(study), "--out", "study-out", "--scheduler", "serial", "--no-progress"]) == 0
     assert load_study(study).scene == (ex / "scenes" / "powertrain_idle.xml").resolve()  # the edited copy
     assert any("decouple_copy" in p.read_text() for p in Path("study-out").glob("*.json*"))
+
+
+def test_equilibrium_of_a_bundled_scene_by_name(tmp_path, monkeypatch, capsys):
+    """`hdm-mj equilibrium NAME --to FILE` writes the bundled scene's copy (it read the bare name as
+    a path); an in-place --write into the installed package's own files is refused, while a source
+    checkout's scenes/ stays the user's to rewrite. Reference: the bundled file's text."""
+    monkeypatch.chdir(tmp_path)
+    assert main(["equilibrium", "rig", "--to", "rig_eq.xml"]) == 0
+    assert "hdm_mj.hydromount" in Path("rig_eq.xml").read_text()
+    installed = Path(str(importlib.resources.files("hdm_mj"))) / "_resources" / "scenes" / "rig.xml"
+    assert is_installed_resource(installed) and not is_installed_resource(ROOT / "scenes" / "rig.xml")
+    monkeypatch.setattr("hdm_mj.resources.is_installed_resource", lambda path: True)
+    before = scene_path("rig").read_bytes()
+    assert main(["equilibrium", "rig", "--write"]) == 2
+    assert "not written" in capsys.readouterr().err and scene_path("rig").read_bytes() == before

@@ -241,12 +241,17 @@ def _carried_mass(scene) -> float:
 
 def run_equilibrium(args) -> int:
     from ..mj import load_scene
+    from ..errors import OutputError
     from ..mj.equilibrium import write_equilibrium
+    from ..resources import is_installed_resource
 
     scene = load_scene(args.scene)
+    if args.write and not args.to and is_installed_resource(scene.path):
+        raise OutputError(f"{scene.path}: a bundled scene of the installed package, not written; copy the "
+                          f"scenes to edit them (hdm-mj examples DIR) or write a copy with --to FILE")
     print(format_equilibrium(scene))
     if args.write or args.to:
-        print(f"  wrote {write_equilibrium(args.scene, scene.equilibrium, out=args.to)}")
+        print(f"  wrote {write_equilibrium(scene.path, scene.equilibrium, out=args.to)}")
     return 0
 
 
