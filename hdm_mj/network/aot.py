@@ -165,7 +165,7 @@ def build_extension(key: str, exports: Mapping[str, tuple[Callable, str]]) -> ty
         return found
     name, so, digest, failed = _paths(key)
     try:
-        so.parent.mkdir(parents=True, exist_ok=True)
+        cache.make_cache_dir(so.parent)
         build = Path(tempfile.mkdtemp(dir=so.parent, prefix=f".{name}.build."))
     except OSError as exc:
         log.debug("ahead-of-time extension %s: no place to build it (%s)", name, exc)

@@ -27,6 +27,10 @@ Safe under concurrent processes: a module file is created by writing a temporary
 directory and hard-linking it into place, so no process ever sees a partial file and two that
 write the same entry at once write the same bytes; numba writes its own files atomically.
 
+The first run on a machine (the process that creates the cache directory) says so once on stderr
+(:data:`FIRST_RUN_NOTE`): it is the run that compiles the kernels for this machine's CPU, tens of
+seconds that later runs do not spend. Later runs, warm ones, say nothing.
+
 A damaged cache never stops a run: a module file that is not the entry's text (truncated, other
 bytes) is written again; numba's index and machine-code files of the kernels are read through
 :func:`tolerate_damage`, which removes files numba cannot read and compiles anew, and reports a
@@ -54,7 +58,7 @@ import numpy as np
 
 __all__ = ["CACHE_ENV", "cache_dir", "cached_module", "entry_key", "load_entry", "source_files", "clear_cache",
            "cache_info", "CacheInfo", "ENTRY_PREFIX", "tolerate_damage", "FITS_DIR", "AOT_DIR", "load_arrays",
-           "store_arrays", "package_stamp", "write_atomically"]
+           "store_arrays", "package_stamp", "write_atomically", "FIRST_RUN_NOTE", "make_cache_dir", "first_run", "on_first_run"]
 
 CACHE_ENV = "HDM_MJ_CACHE_DIR"
 ENTRY_PREFIX = "hdm_mj_kernels_"
@@ -64,6 +68,12 @@ FORMAT = "1"
 FITS_DIR, AOT_DIR = "fits", "aot"
 _LOCK = threading.Lock()
 log = logging.getLogger(__name__)
+#: what the first run on a machine says, once (on stderr: stdout stays the command's output). The
+#: time is the demo's with an empty cache on a 2-core machine (bench/startup.py, docs/performance.md)
+FIRST_RUN_NOTE = ("hdm-mj: first run with this cache: compiling the numerical kernels for this machine's CPU into "
+                  "{directory} (about 20-30 s in all for the demo, once; later runs load them)")
+_NOTED = threading.Event()
+_FIRST_RUN_HOOKS: list = []
 
 
 def cache_dir() -> Path | None:
@@ -124,6 +134,40 @@ def entry_key(text: str, dependencies: Iterable[Path]) -> str:
     return h.hexdigest()
 
 
+def make_cache_dir(folder: Path) -> None:
+    """Create ``folder`` (the cache directory or one inside it); where this creates the cache
+    directory itself, the process says :data:`FIRST_RUN_NOTE` (once per process)."""
+    if folder.is_dir():
+        return
+    root = cache_dir()
+    fresh = root is not None and not root.is_dir() and (folder == root or root in folder.parents)
+    folder.mkdir(parents=True, exist_ok=True)
+    if fresh and not _NOTED.is_set():
+        _NOTED.set()
+        print(FIRST_RUN_NOTE.format(directory=root), file=sys.stderr, flush=True)
+        for hook in list(_FIRST_RUN_HOOKS):
+            try:
+                hook()
+            except Exception as exc:  # a head start, never a reason to fail the run
+                log.debug("first-run hook %r failed: %s", hook, exc)
+
+
+def on_first_run(hook) -> None:
+    """Call ``hook()`` (no arguments) when this process creates the cache directory, right after
+    :data:`FIRST_RUN_NOTE`: a layer above (the rig) starts compiling what it will need then. Called
+    at once if that happened already."""
+    _FIRST_RUN_HOOKS.append(hook)
+    if _NOTED.is_set():
+        hook()
+
+
+def first_run() -> bool:
+    """True in the process that created the cache directory (the one that said :data:`FIRST_RUN_NOTE`):
+    it compiles every kernel it uses, so it may start compiling those it will need next in another
+    process (``hdm_mj.rig.engine``)."""
+    return _NOTED.is_set()
+
+
 def cached_module(text: str, *, functions: Iterable = ()) -> types.ModuleType | None:
     """Import the module ``text`` from the cache (None when the cache is off).
 
@@ -143,7 +187,7 @@ def load_entry(text: str, key: str, directory: Path) -> types.ModuleType:
     with _LOCK:
         if name in sys.modules:
             return sys.modules[name]
-        directory.mkdir(parents=True, exist_ok=True)
+        make_cache_dir(directory)
         path = directory / f"{name}.py"
         if not path.exists() or path.read_bytes() != text.encode("utf-8"):  # bytes: a damaged file may not decode
             _write_atomically(path, text)
@@ -212,7 +256,7 @@ def _discard(path: Path, why: str) -> None:
 def store_arrays(path: Path, key: str, arrays: dict[str, np.ndarray]) -> None:
     """Write ``arrays`` as the entry of ``key`` (atomically: a reader sees the old file, none, or
     the whole new one). Raises OSError when the directory cannot be written."""
-    path.parent.mkdir(parents=True, exist_ok=True)
+    make_cache_dir(path.parent)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=".tmp")
     try:
         with os.fdopen(fd, "wb") as fh:
@@ -388,4 +432,9 @@ def clear_cache(directory: Path | None = None) -> CacheInfo:
                     d.rmdir()
                 except OSError:
                     pass
+        for d in (info.directory / "__pycache__", info.directory):  # emptied: the next run is a first run
+            try:  # again (it compiles everything, and says so); a folder with files of others stays
+                d.rmdir()
+            except OSError:
+                pass
     return info

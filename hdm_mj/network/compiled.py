@@ -241,7 +241,7 @@ class CompiledNetwork:
         x = np.ascontiguousarray(np.asarray(x, dtype=float).T)
         u = np.ascontiguousarray(np.asarray(u, dtype=float).T)
         n = x.shape[1]
-        t = np.ascontiguousarray(np.broadcast_to(np.asarray(t, dtype=float), (n,)))
+        t = np.require(np.broadcast_to(np.asarray(t, dtype=float), (n,)), float, ["C", "W"])  # as many_signature
         dx = np.empty((self._nx, n))
         y = np.empty((len(self.outputs), n))
         self.njit().kernel_many(t, x, u, dx, y, self.parameters)

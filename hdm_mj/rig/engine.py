@@ -56,6 +56,10 @@ on values it does not see), the lumped mount nothing measurable.
 
 from __future__ import annotations
 
+import atexit
+import os
+import subprocess
+import sys
 import threading
 import warnings
 from concurrent.futures import ThreadPoolExecutor, as_completed
@@ -80,6 +84,10 @@ DEFAULT_LANES = 32
 #: compiled ``group`` runners by (the network's kernels, sizes): one per structure and process
 _GROUPS: dict[tuple, object] = {}
 _GROUPS_LOCK = threading.Lock()
+#: ``off`` (``0``, ``no``): no compilation in a second process on a first run (see precompile_planning)
+PRECOMPILE_ENV = "HDM_MJ_PRECOMPILE"
+_PRECOMPILING: list = []  # the background process, once started
+_PRECOMPILE_LOCK = threading.Lock()
 
 
 @dataclass(frozen=True)
@@ -173,8 +181,10 @@ class Engine:
         icase[:, ln.C_N0], icase[:, ln.C_WMIN] = col(batch.steps_per_period, np.int64), col(batch.min_windows, np.int64)
         icase[:, ln.C_WMAX] = col(batch.max_windows, np.int64)
         x0 = np.ascontiguousarray(batch.x0, float)
-        H0 = np.ascontiguousarray(np.broadcast_to(batch.newton, (N, n, n)), float)
-        D = np.ascontiguousarray(np.broadcast_to(batch.scales, (N, n)), float)
+        # writeable C arrays whatever the batch holds (a plan's arrays may be read-only): a read-only
+        # array is another numba type, and the group would be compiled a second time for it (3-4 s)
+        H0 = np.require(np.broadcast_to(batch.newton, (N, n, n)), float, ["C", "W"])
+        D = np.require(np.broadcast_to(batch.scales, (N, n)), float, ["C", "W"])
         fout, iout = np.full((N, 5), np.nan), np.zeros((N, 4), np.int64)
         x_end, trace = np.zeros((N, n)), np.zeros((N, trace_windows, 2))
         cost = icase[:, ln.C_N0] * np.maximum(icase[:, ln.C_WMIN], 2)
@@ -290,9 +300,85 @@ def _build(compiled, input_index, force_output, kernels=None):
     with _GROUPS_LOCK:
         group = _GROUPS.get(key)
         if group is None:
+            precompile_planning()
             group = _GROUPS[key] = _GroupRunner(compiled.name, sizes, compiled.njit if kernels is None else
                                                 (lambda: kernels), entry)
         return group
+
+
+def plan_cases_signature() -> tuple:
+    """numba's types of ``planning_kernels.plan_cases_kernel`` as :func:`hdm_mj.rig.plan.plan_cases`
+    calls it (the amplitudes a read-only broadcast; tests/rig/test_engine_precompile.py checks it
+    against the types of a real call)."""
+    from numba import types
+
+    vec, mat = types.Array(types.float64, 1, "C"), types.Array(types.float64, 2, "C")
+    mask, f8 = types.Array(types.bool_, 1, "C"), types.float64
+    return (vec, types.Array(types.float64, 1, "C", readonly=True), mat, vec, mask, vec, vec, vec, f8, f8,
+            types.Array(types.complex128, 1, "C"), f8, types.Array(types.int64, 1, "C"), f8, types.int64, f8,
+            mat, vec, vec, mask)
+
+
+def precompile_planning() -> bool:
+    """On a first run (:func:`hdm_mj.network.cache.first_run`: nothing is compiled for this machine
+    yet; called when the cache directory is created, and when an engine is built), compile the
+    planning kernel of the harmonic tests (``plan_cases_kernel``, 6-8 s) into numba's disk cache in a second process, while this one compiles the engine it needs first (the
+    static test's record: the group, 8-10 s). numba compiles under a global lock, so threads could
+    not overlap the two; a process can, on a second core. The kernel is the same for every model
+    (its types do not depend on the network). When this process reaches its first harmonic plan it
+    loads the kernel from the disk cache, or, if the other process is not done, compiles it itself
+    (same machine code, same numbers: only the time differs). The process is stopped at exit if it
+    is still running; one per process at most. True when it was started; ``$HDM_MJ_PRECOMPILE=off``
+    turns this off."""
+    from ..network import cache
+
+    off = os.environ.get(PRECOMPILE_ENV, "").strip().lower() in ("off", "0", "no", "false", "none")
+    if off or not cache.first_run():
+        return False
+    with _PRECOMPILE_LOCK:
+        if _PRECOMPILING:
+            return False
+        return _start_precompiling()
+
+
+def _start_precompiling() -> bool:
+    import hdm_mj
+
+    root = str(Path(hdm_mj.__file__).resolve().parents[1])
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([root, *filter(None, [os.environ.get("PYTHONPATH")])]),
+               **{PRECOMPILE_ENV: "off"})  # its own first run starts no other
+    try:
+        proc = subprocess.Popen([sys.executable, "-c", "from hdm_mj.rig.engine import _precompile_main; "
+                                 "_precompile_main()"], env=env, stdin=subprocess.DEVNULL,
+                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    except OSError:  # no process to be had: this one compiles everything, as it would anyway
+        return False
+    _PRECOMPILING.append(proc)
+    atexit.register(_stop_precompiling, proc)
+    return True
+
+
+def _stop_precompiling(proc) -> None:
+    if proc.poll() is None:  # numba stores its files atomically: a stopped compilation leaves none
+        proc.kill()
+        proc.wait()
+
+
+def _register() -> None:
+    from ..network import cache
+
+    cache.on_first_run(precompile_planning)
+
+
+_register()
+
+
+def _precompile_main() -> None:
+    """The second process of :func:`precompile_planning`."""
+    from . import planning_kernels
+
+    planning_kernels.compile_planning()
+    planning_kernels.plan_cases_kernel.compile(plan_cases_signature())
 
 
 class _GroupRunner:

@@ -13,7 +13,7 @@ import pytest
 
 from hdm_mj.mount.curves import MonotoneCurve
 from hdm_mj.network import EffortSource, Inertia, Network, OneJunction, Resistor
-from hdm_mj.network.cache import CACHE_ENV, cache_info, clear_cache
+from hdm_mj.network.cache import CACHE_ENV, FIRST_RUN_NOTE, cache_info, clear_cache
 from hdm_mj.network.elements import Capacitor
 
 REPO = Path(__file__).resolve().parents[2]
@@ -72,6 +72,30 @@ def test_a_second_process_loads_the_machine_code_instead_of_compiling(tmp_path, 
     dx = np.zeros(2)
     here.kernel(0.0, np.array([0.3, 1.5e-3]), np.array([2.0]), dx, np.zeros(1), probe_network().parameters)
     assert dx.tolist() == first["dx"]
+
+
+def _notes(stderr: str) -> list[str]:
+    head = FIRST_RUN_NOTE.split("{")[0]
+    return [line for line in stderr.splitlines() if line.startswith(head)]
+
+
+def test_the_first_run_says_once_that_it_compiles_and_later_runs_do_not(tmp_path):
+    """A fresh process on an empty cache (the directory does not exist yet) writes one line on
+    stderr saying that it compiles the kernels for this machine and where to; stdout (the command's
+    output) has none of it. A second process on the filled cache, which loads the machine code
+    (numba's own counters are the independent witness of warm and cold), says nothing; nor does a
+    process on a second model in the same cache (it compiles, but the machine's first run is past).
+    After ``cache clear`` the next run compiles everything again and says so again."""
+    cache = tmp_path / "fresh"
+    first, err1 = _result(run_probe(cache, wait=False), with_stderr=True)
+    second, err2 = _result(run_probe(cache, wait=False), with_stderr=True)
+    other, err3 = _result(run_probe(cache, 3.0, wait=False), with_stderr=True)
+    assert first["misses"] == 1 and second["hits"] == 1 and other["misses"] == 1
+    assert _notes(err1) == [FIRST_RUN_NOTE.format(directory=cache / "kernels")]
+    assert _notes(err2) == [] and _notes(err3) == []
+    clear_cache(cache / "kernels")
+    again, err4 = _result(run_probe(cache, wait=False), with_stderr=True)
+    assert again["misses"] == 1 and len(_notes(err4)) == 1
 
 
 def test_two_processes_compiling_the_same_model_at_once(tmp_path):
