@@ -541,8 +541,9 @@ def plan_cases_kernel(freq, amp, A, d, driven, b_x, b_v, c, d_x, d_v, poles, slo
         for m in range(first, end):
             i = order[m]
             dt[i], n0[i], wmax[i], err[i], decay[i] = 1.0 / (f * n0_f), n0_f, wmax_f, err_f, decay_f
-            H0[i] = M
-            for r in range(n):
+            for r in range(n):  # element by element: numba's slice assignment compiles a 2 s error path
+                for q in range(n):
+                    H0[i, r, q] = M[r, q]
                 D[i, r] = 0.0 if observers[r] else scale[r]
             _start(Z, amp[i], P, held, x_eq, x0[i], col)
             ok = finite
