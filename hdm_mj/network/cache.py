@@ -58,7 +58,8 @@ import numpy as np
 
 __all__ = ["CACHE_ENV", "cache_dir", "cached_module", "entry_key", "load_entry", "source_files", "clear_cache",
            "cache_info", "CacheInfo", "ENTRY_PREFIX", "tolerate_damage", "FITS_DIR", "AOT_DIR", "load_arrays",
-           "store_arrays", "package_stamp", "write_atomically", "FIRST_RUN_NOTE", "make_cache_dir", "first_run", "on_first_run"]
+           "store_arrays", "package_stamp", "write_atomically", "FIRST_RUN_NOTE", "make_cache_dir", "first_run",
+           "on_first_run"]
 
 CACHE_ENV = "HDM_MJ_CACHE_DIR"
 ENTRY_PREFIX = "hdm_mj_kernels_"

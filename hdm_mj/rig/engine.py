@@ -322,9 +322,11 @@ def plan_cases_signature() -> tuple:
 def precompile_planning() -> bool:
     """On a first run (:func:`hdm_mj.network.cache.first_run`: nothing is compiled for this machine
     yet; called when the cache directory is created, and when an engine is built), compile the
-    planning kernel of the harmonic tests (``plan_cases_kernel``, 6-8 s) into numba's disk cache in a second process, while this one compiles the engine it needs first (the
-    static test's record: the group, 8-10 s). numba compiles under a global lock, so threads could
-    not overlap the two; a process can, on a second core. The kernel is the same for every model
+    harmonic tests' planning kernel (``plan_cases_kernel``, 4-6 s) into numba's disk cache in a
+    second process, while this one compiles what it needs first (the static test's planning and
+    its record's engine, the group: 11-13 s). numba compiles under a global lock, so threads could
+    not overlap the two; a process can, on a second core (only started when the load average leaves
+    one free: :func:`_spare_core`). The kernel is the same for every model
     (its types do not depend on the network). When this process reaches its first harmonic plan it
     loads the kernel from the disk cache, or, if the other process is not done, compiles it itself
     (same machine code, same numbers: only the time differs). The process is stopped at exit if it
@@ -333,12 +335,29 @@ def precompile_planning() -> bool:
     from ..network import cache
 
     off = os.environ.get(PRECOMPILE_ENV, "").strip().lower() in ("off", "0", "no", "false", "none")
-    if off or not cache.first_run():
+    if off or not cache.first_run() or not _spare_core():
         return False
     with _PRECOMPILE_LOCK:
         if _PRECOMPILING:
             return False
         return _start_precompiling()
+
+
+def _spare_core() -> bool:
+    """Whether a core is free for the second process: with two processes on one core's worth of CPU
+    the user's run only gets slower (measured on a shared 2-core machine at load 1.3-1.6: 20.2 s
+    against 19.5 s without it, docs/performance.md)."""
+    try:
+        cores = len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        cores = os.cpu_count() or 1
+    if cores < 2:
+        return False
+    try:
+        load = os.getloadavg()[0]
+    except (AttributeError, OSError):  # no load average (Windows): take the second core as free
+        return True
+    return load <= cores - 1.5  # this process and the second one need two; the others' load must leave them
 
 
 def _start_precompiling() -> bool:

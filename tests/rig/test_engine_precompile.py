@@ -78,15 +78,20 @@ class _FakeProcess:
 
 def test_a_first_run_starts_one_background_compilation(monkeypatch):
     """Only the process that created the cache (a first run) starts the second process, once, and
-    that process starts none of its own; ``HDM_MJ_PRECOMPILE=off`` and a warm cache start none.
+    that process starts none of its own; ``HDM_MJ_PRECOMPILE=off``, a warm cache and a machine
+    without a free core start none.
     ``subprocess.Popen`` is replaced by a recorder: nothing is compiled."""
     _FakeProcess.started = []
     monkeypatch.setattr(rig_engine.subprocess, "Popen", _FakeProcess)
     monkeypatch.setattr(rig_engine, "_PRECOMPILING", [])
     monkeypatch.setattr(cache, "_NOTED", cache.threading.Event())  # a warm cache: no first run here
     monkeypatch.delenv(PRECOMPILE_ENV, raising=False)
+    monkeypatch.setattr(rig_engine, "_spare_core", lambda: True)
     assert not precompile_planning() and _FakeProcess.started == []
     cache._NOTED.set()
+    monkeypatch.setattr(rig_engine, "_spare_core", lambda: False)  # the other core busy: it would only slow
+    assert not precompile_planning() and _FakeProcess.started == []
+    monkeypatch.setattr(rig_engine, "_spare_core", lambda: True)
     monkeypatch.setenv(PRECOMPILE_ENV, "off")
     assert not precompile_planning() and _FakeProcess.started == []
     monkeypatch.delenv(PRECOMPILE_ENV)
