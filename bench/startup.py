@@ -5,7 +5,8 @@
 
 ``--demo``: a fresh machine's ``hdm-mj demo`` (issue 26, target <= 20 s on 2 cores): every run with
 an empty kernel cache (``HDM_MJ_CACHE_DIR``) and an empty numba cache (``NUMBA_CACHE_DIR``), so
-that every kernel is compiled; as it is, and with the first run's second compiling process off
+that every kernel is compiled; as it is (the first run's second compiling process where the load
+leaves a core free), with it on whatever the load (``HDM_MJ_PRECOMPILE=on``) and off
 (``HDM_MJ_PRECOMPILE=off``), and, with ``--baseline-tree DIR`` (a checkout of an older commit,
 e.g. ``git worktree add /tmp/old aa0c6be``), the same demo run from that tree, all back to back
 in each round so that the machine's load drifts into all alike; medians, the load before and after
@@ -73,7 +74,8 @@ def _load() -> str:
 
 def demo(runs: int, baseline: Path | None) -> None:
     """The fresh-machine demo (see the module text)."""
-    ways = {"as it is": (REPO, {}), "second compiling process off": (REPO, {"HDM_MJ_PRECOMPILE": "off"})}
+    ways = {"as it is": (REPO, {}), "second compiling process on": (REPO, {"HDM_MJ_PRECOMPILE": "on"}),
+            "second compiling process off": (REPO, {"HDM_MJ_PRECOMPILE": "off"})}
     if baseline is not None:
         ways[f"baseline tree {baseline}"] = (baseline.resolve(), {})
     times: dict[str, list[tuple[float, float]]] = {k: [] for k in ways}

@@ -84,7 +84,8 @@ DEFAULT_LANES = 32
 #: compiled ``group`` runners by (the network's kernels, sizes): one per structure and process
 _GROUPS: dict[tuple, object] = {}
 _GROUPS_LOCK = threading.Lock()
-#: ``off`` (``0``, ``no``): no compilation in a second process on a first run (see precompile_planning)
+#: ``off`` (``0``, ``no``): no compilation in a second process on a first run (see precompile_planning);
+#: ``on``: one whatever the load
 PRECOMPILE_ENV = "HDM_MJ_PRECOMPILE"
 _PRECOMPILING: list = []  # the background process, once started
 _PRECOMPILE_LOCK = threading.Lock()
@@ -331,11 +332,12 @@ def precompile_planning() -> bool:
     loads the kernel from the disk cache, or, if the other process is not done, compiles it itself
     (same machine code, same numbers: only the time differs). The process is stopped at exit if it
     is still running; one per process at most. True when it was started; ``$HDM_MJ_PRECOMPILE=off``
-    turns this off."""
+    turns this off, ``on`` starts it whatever the load."""
     from ..network import cache
 
-    off = os.environ.get(PRECOMPILE_ENV, "").strip().lower() in ("off", "0", "no", "false", "none")
-    if off or not cache.first_run() or not _spare_core():
+    setting = os.environ.get(PRECOMPILE_ENV, "").strip().lower()
+    off = setting in ("off", "0", "no", "false", "none")
+    if off or not cache.first_run() or not (setting == "on" or _spare_core()):
         return False
     with _PRECOMPILE_LOCK:
         if _PRECOMPILING:

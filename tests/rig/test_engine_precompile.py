@@ -79,7 +79,7 @@ class _FakeProcess:
 def test_a_first_run_starts_one_background_compilation(monkeypatch):
     """Only the process that created the cache (a first run) starts the second process, once, and
     that process starts none of its own; ``HDM_MJ_PRECOMPILE=off``, a warm cache and a machine
-    without a free core start none.
+    without a free core start none (``HDM_MJ_PRECOMPILE=on`` starts it there too).
     ``subprocess.Popen`` is replaced by a recorder: nothing is compiled."""
     _FakeProcess.started = []
     monkeypatch.setattr(rig_engine.subprocess, "Popen", _FakeProcess)
@@ -91,6 +91,10 @@ def test_a_first_run_starts_one_background_compilation(monkeypatch):
     cache._NOTED.set()
     monkeypatch.setattr(rig_engine, "_spare_core", lambda: False)  # the other core busy: it would only slow
     assert not precompile_planning() and _FakeProcess.started == []
+    monkeypatch.setenv(PRECOMPILE_ENV, "on")  # whatever the load
+    assert precompile_planning() and not precompile_planning() and len(_FakeProcess.started) == 1
+    monkeypatch.setattr(rig_engine, "_PRECOMPILING", [])
+    _FakeProcess.started = []
     monkeypatch.setattr(rig_engine, "_spare_core", lambda: True)
     monkeypatch.setenv(PRECOMPILE_ENV, "off")
     assert not precompile_planning() and _FakeProcess.started == []
