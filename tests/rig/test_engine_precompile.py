@@ -116,3 +116,20 @@ def test_the_cache_directory_created_calls_the_first_run_hooks(tmp_path, monkeyp
     cache.make_cache_dir(tmp_path / "c" / "kernels" / cache.AOT_DIR)
     assert called == [1] and cache.first_run()
     assert capsys.readouterr().err.count("first run with this cache") == 1
+
+
+def test_evaluate_many_passes_the_times_writeable(monkeypatch):
+    """``evaluate_many`` (the scene's mount outputs) passed its times as a read-only broadcast: a
+    second numba type for ``kernel_many``, compiled again on the cold demo (0.4-0.6 s, numba's
+    compile events) besides the one the rig's types had compiled (``jit.many_signature``, whose
+    first argument is writeable). The kernel is replaced by a recorder: nothing is compiled."""
+    from types import SimpleNamespace
+
+    compiled = load_model("wang2005").compiled
+    seen = []
+    monkeypatch.setattr(compiled, "njit", lambda: SimpleNamespace(kernel_many=lambda *a: seen.append(a)))
+    n = 3
+    compiled.evaluate_many(np.linspace(0.0, 1.0, n), np.zeros((n, compiled.n_states)),
+                           np.zeros((n, len(compiled.inputs))))
+    (args,) = seen
+    assert args[0].flags.writeable and args[0].flags.c_contiguous and args[0].tolist() == [0.0, 0.5, 1.0]
