@@ -44,6 +44,7 @@ plugins:
             members_order: source
             filters: ["!^_"]
             show_if_no_docstring: true
+            show_attribute_values: false  # an attribute set in __init__ would show its assignment as its value
             heading_level: 2
             merge_init_into_class: true
             separate_signature: true
