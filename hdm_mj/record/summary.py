@@ -5,8 +5,6 @@ Each function takes a result and returns text; the CLI and the demo print it.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from ..units import in_unit
@@ -152,14 +150,14 @@ def format_transmitted_forces(table: dict, *, window_s: float, compare: dict | N
     equal static rate)."""
     lines = [f"  force transmitted to the base over the last {window_s:g} s (mean removed):"]
     for site, sm in table.items():
-        line = "none (at rest)" if not math.isfinite(sm.line_hz) else f"{sm.line_hz:.1f} Hz"
+        line = "none (at rest)" if sm.at_rest else f"{sm.line_hz:.1f} Hz"
         lines.append(f"    {site:<12} RMS {sm.rms_total:8.2f} N  peak {sm.peak_total:8.2f} N  "
                      f"(x {sm.rms[0]:.1f}, y {sm.rms[1]:.1f}, z {sm.rms[2]:.1f} N RMS)  strongest line {line}")
     if compare is not None:
         lines.append("  the same system on rubber mounts of equal static rate (HDM / rubber, RMS):")
         for site, sm in table.items():
             r = compare[site]
-            ratio = (f"{sm.rms_total / r.rms_total:6.3f}" if math.isfinite(sm.line_hz) and math.isfinite(r.line_hz)
+            ratio = (f"{sm.rms_total / r.rms_total:6.3f}" if not (sm.at_rest or r.at_rest)
                      else "     - (at rest)")
             lines.append(f"    {site:<12} {sm.rms_total:8.2f} / {r.rms_total:8.2f} N   ratio {ratio}")
     return "\n".join(lines)

@@ -8,7 +8,6 @@ its tables and the files it read, closed by :func:`finish_report`.
 
 from __future__ import annotations
 
-import math
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -202,10 +201,10 @@ def _force_table(run) -> dict[str, list]:
     if run.rubber_forces is not None:
         cols.update({"rubber_RMS_N": [], "HDM_over_rubber": []})
     for site, sm in run.forces.items():
-        row = [site, sm.rms_total, sm.peak_total, *sm.rms[:3], sm.line_hz if math.isfinite(sm.line_hz) else "none (at rest)"]
+        row = [site, sm.rms_total, sm.peak_total, *sm.rms[:3], "none (at rest)" if sm.at_rest else sm.line_hz]
         if run.rubber_forces is not None:
             r = run.rubber_forces[site].rms_total
-            quiet = not (math.isfinite(sm.line_hz) and math.isfinite(run.rubber_forces[site].line_hz))
+            quiet = sm.at_rest or run.rubber_forces[site].at_rest
             row += [r, "- (at rest)" if quiet else sm.rms_total / r]
         for key, v in zip(cols, row):
             cols[key].append(v if isinstance(v, str) else float(v))
