@@ -175,15 +175,16 @@ def read_csv_columns(path, required: Sequence[str], *, error: type[HdmMjError] =
     missing = [c for c in required if c not in header]
     if missing:
         raise error(f"{path}: missing column(s) {', '.join(missing)} (the file has: {', '.join(header)})")
-    data = [r for r in rows[1:] if any(c.strip() for c in r)]
+    # each row with its own line number: the message names the line a blank row above does not shift
+    data = [(line, r) for line, r in enumerate(rows[1:], start=2) if any(c.strip() for c in r)]
     out = {}
     for j, name in enumerate(header):
         values = np.empty(len(data))
-        for i, r in enumerate(data):
+        for i, (line, r) in enumerate(data):
             cell = r[j].strip() if j < len(r) else ""
             try:
                 values[i] = float(cell)
             except ValueError:
-                raise error(f"{path}: line {i + 2}, column {name} = {cell!r}: expected a number") from None
+                raise error(f"{path}: line {line}, column {name} = {cell!r}: expected a number") from None
         out[name] = values
     return out

@@ -86,7 +86,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import os
 import re
 import shlex
@@ -100,6 +99,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from hdm_mj.textfiles import atomic_write  # noqa: E402  (a document is rewritten whole or not at all)
 
 #: relative tolerance of every number in a checked output (plus one unit of its last printed digit)
 RTOL = 1e-3
@@ -543,9 +545,8 @@ def update_documents(results: list[Result], every: bool = False) -> list[Block]:
             old = [ln.rstrip() for ln in b.text.split("\n")] if b.text else []
             lines[b.body_start:b.body_end] = [(b.indent + ln) if ln else ln for ln in updated_lines(b, old, r.now_lines)]
             changed.append(b)
-        tmp = doc.with_name(doc.name + ".doc_outputs.tmp")
-        tmp.write_text("\n".join(lines), encoding="utf-8")
-        os.replace(tmp, doc)
+        with atomic_write(doc) as fh:
+            fh.write("\n".join(lines))
     return changed
 
 

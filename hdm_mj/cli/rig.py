@@ -124,25 +124,19 @@ def _preload_said(given, default_text: str) -> str:
     return default_text if given is not None else f"{default_text} (the default: give --preload for the installed one)"
 
 
-def _likely_cause(model, preloads) -> str:
-    """'; likely cause: ...' naming the mount's implausible values ('' when all are usual)."""
-    notes = model.plausibility_notes(preloads)
-    return f"; likely cause: {'; '.join(notes)}" if notes else ""
-
-
 def _unsettled_error(res, what: str, model=None):
     """Exit status 3 (ComputationError) when some cases are not trustworthy numbers."""
     import numpy as np
 
     from ..errors import ComputationError
+    from ..rig.harmonic import with_likely_cause
 
     bad = ~np.atleast_1d(res.settled)
     if bad.any():
-        cause = "" if model is None else _likely_cause(model, np.unique(res.preload_n))
-        raise ComputationError(f"{what}: {int(bad.sum())} of {bad.size} cases did not settle or resolve to "
+        exc = ComputationError(f"{what}: {int(bad.sum())} of {bad.size} cases did not settle or resolve to "
                                f"the tolerance (status: {', '.join(sorted(set(np.atleast_1d(res.status_name)[bad])))}); "
-                               "they are marked settled = 0 in the CSV; try a larger --rtol or a smaller amplitude"
-                               + cause)
+                               "they are marked settled = 0 in the CSV; try a larger --rtol or a smaller amplitude")
+        raise exc if model is None else with_likely_cause(exc, model, res.preload_n)
 
 
 def run_static(args) -> int:
@@ -182,11 +176,12 @@ def run_harmonic(args) -> int:
     d = dynamic_test(model, args.freq, amp, preload, rtol=args.rtol)
     if not d.settled:
         from ..errors import ComputationError
+        from ..rig.harmonic import with_likely_cause
 
-        raise ComputationError(f"{model.name}: dynamic test {args.freq:g} Hz, {args.amp:g} mm, {preload:g} N "
-                               f"ended {d.status_name} (estimated error {format_error_estimate(d.error_estimate, '.2g')} against --rtol "
-                               f"{args.rtol:g}): no result written; try a larger --rtol or a smaller amplitude"
-                               + _likely_cause(model, [preload]))
+        raise with_likely_cause(ComputationError(
+            f"{model.name}: dynamic test {args.freq:g} Hz, {args.amp:g} mm, {preload:g} N ended {d.status_name} "
+            f"(estimated error {format_error_estimate(d.error_estimate, '.2g')} against --rtol {args.rtol:g}): no "
+            f"result written; try a larger --rtol or a smaller amplitude"), model, [preload])
     print(f"{model.name}: dynamic test {args.freq:g} Hz, amplitude {args.amp:g} mm, "
           f"{_preload_said(args.preload, f'preload {preload:g} N')}")
     summary = format_dynamic_test(d, cavitation=model.cavitation_report(d.t, d.outputs))
@@ -295,8 +290,7 @@ def run_sweep(args) -> int:
         close()
     res = run.result
     print(f"{model.name}: {res.K.size} cases, method {res.method}, {run.wall_s:.2f} s"
-          + ("" if args.preload is not None else f"; preload {DEFAULT_PRELOAD:g} N (the default: give --preload for "
-                                                   f"the installed one)"))
+          + ("" if args.preload is not None else "; " + _preload_said(None, f"preload {DEFAULT_PRELOAD:g} N")))
     print(format_sweep_peaks(res, peaks=run.peaks))
     cavitation = res.cavitation_line()
     if cavitation:

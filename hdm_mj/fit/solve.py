@@ -357,4 +357,4 @@ def fit_mount(measured: MeasuredStiffness, start, free, *, bounds=None, method: 
                      K, r, float(best.cost), bool(best.status > 0), str(best.message), ev.n_evaluations,
                      time.perf_counter() - t0, tried,
                      {"invalid_trials": problem.invalid_trials, "rubber_table": rubber_table,
-                      "structures": len(ev.structures), "global_search": global_search}, quality)
+                      "structures": len(ev.structures)}, quality)

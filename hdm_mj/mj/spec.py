@@ -195,9 +195,8 @@ def _plugin_error_behind(spec: mujoco.MjSpec) -> str | None:
     trial = spec.copy()
     for key in trial.keys:
         key.act = []
-    P._local.error = None
     try:
-        with P.errors_carried():
+        with P.errors_carried():  # compile and data: the plugin's message kept for last_init_error
             P.make_data(trial.compile())
     except Exception:  # noqa: BLE001 - only the plugin's own message is of use here
         return P.last_init_error()
@@ -217,11 +216,10 @@ def compile_model(path, *, eval_path: str = "fast") -> mujoco.MjModel:
     from .rules import design_gap_problem
 
     model = compile_spec(scene_spec(path, eval_path=eval_path), path)
-    with P.errors_carried():
-        try:
-            data = P.make_data(model)
-        except P.PluginError as exc:
-            raise SceneError(f"{path}: {exc}") from None
+    try:
+        data = P.make_data(model)  # carries the plugin's init message in its PluginError
+    except P.PluginError as exc:
+        raise SceneError(f"{path}: {exc}") from None
     problem = design_gap_problem(model, data, mount_actuators(bind(model, data)), str(path))
     if problem:
         raise SceneError(problem)

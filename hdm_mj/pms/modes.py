@@ -27,6 +27,7 @@ powertrain's own); the roll mode is the one dominated by the rotational DOF clos
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass, field
 
 import mujoco
@@ -223,8 +224,6 @@ def _act_inertances(scene) -> np.ndarray:
             if state == "p" and f"{element}.inertance" in c.parameter_names:
                 out[b.act_adr + k] = float(c.parameter(f"{element}.inertance"))
             elif state == "p":
-                import warnings
-
                 warnings.warn(f"modes (b): HDM {b.actuator}: state {name} is a momentum without an inertance parameter "
                               f"(a law): its kinetic energy is left out of the body shares", stacklevel=3)
     return out

@@ -173,6 +173,7 @@ class OutputFolder:
     def __init__(self, path, *, command: str, option: str = "--out"):
         self.path = Path(path)
         self.command = command
+        self._option = option
         self.run_id = new_run_id()
         self.files: list[Path] = []
         self._lock = None
@@ -273,7 +274,7 @@ class OutputFolder:
     def file(self, name: str) -> Path:
         """The path of a file this run writes (registered for the manifest)."""
         p = self.path / name
-        check_output_path(p, option=self._where.split(" ", 1)[0] + " folder's file")
+        check_output_path(p, option=self._option + " folder's file")
         if p not in self.files:
             self.files.append(p)
         return p

@@ -211,7 +211,7 @@ def format_study(result, *, variables: list[tuple[str, str]], quantities: list[t
                          + (f"   ({rates})" if rates else ""))
         if check.get("tra_angle_deg") is not None:
             lines.append(f"    TRA {check['tra_angle_deg']:.1f} deg from the roll mode")
-        lines += check_disagreement(check, quantities, result.best_values, getattr(study, "hdm_rate", None))
+        lines += check_disagreement(check, quantities, result.best_values, study.hdm_rate)
     return "\n".join(lines)
 
 

@@ -20,10 +20,6 @@ SWEEP_COLUMNS = ("freq_Hz", "amp_mm", "preload_N", "K_abs_N_per_mm", "K_storage_
                  "loss_angle_deg")
 
 
-def _rows(columns: dict[str, np.ndarray], fmt: str) -> str:
-    return csv_rows(columns, fmt)
-
-
 def write_csv(path, columns: dict[str, np.ndarray] | Table, *, fmt: str = CSV_FORMAT) -> Path:
     """Columns of equal length (a dict, or a :class:`~hdm_mj.frames.Table`) to ``path``
     (header = the column names)."""
@@ -31,7 +27,7 @@ def write_csv(path, columns: dict[str, np.ndarray] | Table, *, fmt: str = CSV_FO
         columns = columns.columns
     with atomic_write(path) as fh:
         fh.write(",".join(columns) + "\n")
-        fh.write(_rows(columns, fmt))
+        fh.write(csv_rows(columns, fmt))
     return Path(path)
 
 
@@ -74,7 +70,7 @@ class MountsCsv:
             self._fh.write(",".join(self.columns) + "\n")
         elif list(table.columns) != self.columns:
             raise ValueError(f"{self.path}: a chunk with other columns than the first")
-        self._fh.write(_rows(table.columns, self.fmt))
+        self._fh.write(csv_rows(table.columns, self.fmt))
 
     def close(self) -> Path:
         if self._cm is not None:

@@ -323,7 +323,7 @@ def plan_cases_signature() -> tuple:
 def precompile_planning() -> bool:
     """On a first run (:func:`hdm_mj.network.cache.first_run`: nothing is compiled for this machine
     yet; called when the cache directory is created, and when an engine is built), compile the
-    harmonic tests' planning kernel (``plan_cases_kernel``, 4-6 s) into numba's disk cache in a
+    harmonic tests' planning kernel (``plan_cases_kernel``, 3.7 s, docs/performance.md) into numba's disk cache in a
     second process, while this one compiles what it needs first (the static test's planning and
     its record's engine, the group: 11-13 s). numba compiles under a global lock, so threads could
     not overlap the two; a process can, on a second core (only started when the load average leaves
@@ -347,8 +347,8 @@ def precompile_planning() -> bool:
 
 def _spare_core() -> bool:
     """Whether a core is free for the second process: with two processes on one core's worth of CPU
-    the user's run only gets slower (measured on a shared 2-core machine at load 1.3-1.6: 20.2 s
-    against 19.5 s without it, docs/performance.md)."""
+    the user's run only gets slower (measured on a shared 2-core machine at load 1.3-2.2: 21.6 s
+    against 19.9 s without it, docs/performance.md)."""
     try:
         cores = len(os.sched_getaffinity(0))
     except AttributeError:  # not on Linux

@@ -331,7 +331,7 @@ def _layout_settings(data: dict, path: Path):
         if not (numbers and len(crank) == 3 and np.all(np.isfinite(crank))
                 and np.linalg.norm(np.asarray(crank, float)) > 0):
             raise ParameterError(f"{_where(path, 'crank_axis')} = {crank!r}: expected three finite numbers, not all "
-                                 f"zero (the crank's direction in the body frame, e.g. [1, 0, 0]); leave it out to "
+                                 f"zero (the crank's direction in the reference frame, e.g. [1, 0, 0]); leave it out to "
                                  f"take the scene's")
     hdm_rate = None
     if "hdm_rate" in data and data["hdm_rate"] != "static":
@@ -392,7 +392,7 @@ def parse_study(data: dict, *, path: Path, digest: str = "") -> Study:
     if "scene" not in data:
         raise ParameterError(f"{path}: 'scene' is missing: the MJCF scene of the layout, relative to the study file")
     _text(data, "scene", path, "")
-    for key in ("name", "description", "body"):
+    for key in ("name", "description", "body"):  # checked here, so the Study below takes them as they are
         _text(data, key, path, "")
     for key in ("excitations", "variables", "doe", "optimize", "robustness"):
         if key in data and not isinstance(data[key], dict):
@@ -443,20 +443,16 @@ def parse_study(data: dict, *, path: Path, digest: str = "") -> Study:
         "design": _choice(path, "robustness.design", ("optimum", "nominal"))})
     _check_phases(path, doe, opt, rob, objectives, variables)
     _check_factorial_size(path, doe, variables)
-    return Study(path=path, name=str(data.get("name", path.stem)), scene=scene, evaluator=evaluator,
+    return Study(path=path, name=data.get("name", path.stem), scene=scene, evaluator=evaluator,
                  variables=variables, objectives=objectives, constraints=constraints, excitations=excitations,
-                 body=str(data.get("body", "powertrain")), crank_axis=tuple(float(c) for c in crank) if crank is not None else None,
+                 body=data.get("body", "powertrain"), crank_axis=tuple(float(c) for c in crank) if crank is not None else None,
                  hdm_rate=hdm_rate, force_duration=duration, force_settle=settle, doe=doe, optimize=opt,
-                 robustness=rob, digest=digest, description=str(data.get("description", "")))
+                 robustness=rob, digest=digest, description=data.get("description", ""))
 
 
 def load_study(path) -> Study:
     """Read and check a study file, or a bundled study by name (see the module docstring)."""
     path = study_path(path)
     data = read_toml_file(path)  # as the mount files are read: a byte-order mark accepted, not-UTF-8 named
-    try:
-        raw = path.read_bytes()
-    except OSError as exc:
-        raise ParameterError(f"study '{path}': cannot read it ({exc.strerror or exc})") from None
-    return parse_study(data, path=path, digest=hashlib.sha256(raw).hexdigest()[:16])
+    return parse_study(data, path=path, digest=hashlib.sha256(path.read_bytes()).hexdigest()[:16])
 

@@ -121,7 +121,7 @@ def read_layout(scene, *, body: str = "powertrain", crank_axis=None,
     if not mounts:
         raise ParameterError(f"{where}: no mounts found (site + refsite actuators on body '{body}')")
     if crank_axis is None:  # the scene's, in the body's frame: the layout's is in the reference frame
-        crank_axis = _mat(m, d.xmat[bid]) @ np.asarray(getattr(scene, "crank_axis", (1.0, 0.0, 0.0)), float)
+        crank_axis = _mat(m, d.xmat[bid]) @ np.asarray(scene.crank_axis, float)
     layout = RigidLayout(RigidBody(float(m.body_mass[bid]), inertia), tuple(mounts), np.asarray(crank_axis, float))
     return layout, places
 

@@ -54,13 +54,8 @@ class SceneRun:
         """Each HDM's static equilibrium, HDM actuator -> (static load N, deflection m): the one
         source of the static numbers of the terminal, the report and ``mounts.png`` (mounts.csv
         starts at this equilibrium: its first row holds the same load and deflection)."""
-        import mujoco
-
         d = self.scene.data_at_equilibrium()
-        m = self.scene.model
-        return {b.actuator: (float(b.preload),
-                             float(d.actuator_length[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, b.actuator)]))
-                for b in self.scene.mounts}
+        return {b.actuator: (float(b.preload), float(d.actuator_length[b.actuator_id])) for b in self.scene.mounts}
 
     def figures(self) -> dict:
         """The run's figures by file name: ``compare_rubber.png`` when the rubber run was made."""

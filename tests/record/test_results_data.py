@@ -118,3 +118,16 @@ def test_plot_draws_into_one_axes_as_the_readme_says():
     for make in (static_result, modal_result, simulation_result):
         with pytest.raises(TypeError, match="pass fig="):
             make().plot(ax=Figure().subplots())
+
+
+def test_a_bad_cell_after_a_blank_row_is_named_at_its_own_line(tmp_path):
+    """read_csv_columns skipped blank rows before numbering the lines, so a bad cell below one was
+    reported a line early; the file's own line 4 is the reference."""
+    import pytest
+
+    from hdm_mj.errors import ParameterError
+    from hdm_mj.frames import read_csv_columns
+
+    (tmp_path / "s.csv").write_text("a,b\n1,2\n\nx,3\n")
+    with pytest.raises(ParameterError, match=r"line 4, column a = 'x'"):
+        read_csv_columns(tmp_path / "s.csv", ["a"])
